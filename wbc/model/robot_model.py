@@ -1,0 +1,71 @@
+"""RobotModel: the controller's view of the robot, and the one place that calls Pinocchio per tick.
+
+:meth:`RobotModel.update` runs one ``computeAllTerms`` pass (mass matrix, nonlinear effects, COM
+and its Jacobian, joint Jacobians) plus frame placements, and caches what the controller reads:
+
+.. math:: M(q)\\dot v + h(q, v) = S^T\\tau + \\sum_i J_i^T(q)\\, w_i
+
+with :math:`w_i` the contact wrench of foot i (force, moment about the sole origin, world axes) and
+:math:`J_i` the sole-frame Jacobian in ``LOCAL_WORLD_ALIGNED`` form (6, nv).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from wbc.model.description import SOLE_FRAMES
+from wbc.model.robot import Robot
+
+__all__ = ["RobotModel"]
+
+
+class RobotModel:
+    """Pinocchio model and data of a robot, updated once per control tick.
+
+    Attributes (valid after :meth:`update`):
+        M: joint-space inertia matrix (nv, nv) [kg, kg m, kg m²].
+        h: nonlinear effects :math:`C(q, v)v + g(q)` (nv,) [N, N m].
+        com: centre of mass, world (3,) [m].
+        vcom: COM velocity, world (3,) [m/s].
+        J_com: COM Jacobian (3, nv).
+        sole_placements_world: sole frame placements (pin.SE3), foot order.
+        J_soles: sole Jacobians, LOCAL_WORLD_ALIGNED, shape (n_feet, 6, nv).
+    """
+
+    def __init__(self, robot: Robot) -> None:
+        self.robot = robot
+        self.model: pin.Model = robot.pin_model
+        self.data: pin.Data = self.model.createData()
+        self.mass = float(pin.computeTotalMass(self.model))
+        self.nv = self.model.nv
+        self.sole_frame_ids = tuple(self.model.getFrameId(f) for f in SOLE_FRAMES)
+        self.actuated_v = np.array(
+            [self.model.joints[self.model.getJointId(j)].idx_v for j in robot.description.joint_names]
+        )
+        self.J_soles = np.zeros((len(SOLE_FRAMES), 6, self.nv))
+        self.M = np.zeros((self.nv, self.nv))
+        self.h = np.zeros(self.nv)
+        self.com = np.zeros(3)
+        self.vcom = np.zeros(3)
+        self.J_com = np.zeros((3, self.nv))
+        self.sole_placements_world: list[pin.SE3] = []
+
+    def update(self, q: np.ndarray, v: np.ndarray) -> None:
+        """Recompute every cached quantity at (q, v) in one Pinocchio pass."""
+        model, data = self.model, self.data
+        pin.computeAllTerms(model, data, q, v)
+        pin.updateFramePlacements(model, data)
+        self.M[:] = data.M
+        self.M[:] = np.triu(self.M) + np.triu(self.M, 1).T
+        self.h[:] = data.nle
+        self.com[:] = data.com[0]
+        self.vcom[:] = data.vcom[0]
+        self.J_com[:] = data.Jcom
+        self.sole_placements_world = [data.oMf[f] for f in self.sole_frame_ids]
+        for k, fid in enumerate(self.sole_frame_ids):
+            self.J_soles[k] = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+
+    def gravity(self, q: np.ndarray) -> np.ndarray:
+        """Generalized gravity :math:`g(q)` (nv,)."""
+        return pin.computeGeneralizedGravity(self.model, self.data, q).copy()

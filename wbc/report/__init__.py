@@ -1,0 +1,1 @@
+"""wbc.report package."""

@@ -2,9 +2,9 @@
 
 One MJCF file feeds both sides: MuJoCo (``MjSpec.from_file``) and Pinocchio
 (``buildModelFromMJCF``). The file is kept within what Pinocchio's MJCF parser reads faithfully:
-one hinge per body, explicit inertials, no ``<include>``/``<default>`` masses. Joint armature, which
-the parser does not carry over, is copied from the compiled MuJoCo model into ``model.armature`` so
-the two mass matrices agree.
+one hinge per body, explicit inertials, no ``<include>``/``<default>`` masses. The parser reads the
+joints' armature, damping and the sites (as frames); it drops the actuators, so torque limits come
+from the MuJoCo side (:meth:`wbc.model.robot.Robot.torque_limits`).
 """
 
 from __future__ import annotations
@@ -58,18 +58,9 @@ def _build_mjspec() -> mujoco.MjSpec:
 def _build_pinocchio() -> pin.Model:
     path = _checked_path()
     try:
-        model = pin.buildModelFromMJCF(str(path))
+        return pin.buildModelFromMJCF(str(path))
     except (ValueError, RuntimeError) as exc:
         raise ModelError(f"exo12: Pinocchio cannot parse {path}: {exc}") from exc
-    mj_model = _build_mjspec().compile()
-    armature = model.armature.copy()
-    for joint in _JOINTS:
-        mj_joint = mj_model.joint(joint)
-        armature[model.joints[model.getJointId(joint)].idx_v] = mj_model.dof_armature[
-            mj_joint.dofadr[0]
-        ]
-    model.armature = armature
-    return model
 
 
 def _standing_posture() -> dict[str, float]:

@@ -1,0 +1,54 @@
+"""Recorder: one CSV row per recorded tick, written and flushed as the run goes.
+
+The file is line-buffered, so an interrupted run keeps every row recorded before the interruption
+(pandas reads it with ``pandas.read_csv``). Values are written with ``repr`` precision for floats.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from types import TracebackType
+
+__all__ = ["Recorder"]
+
+
+class Recorder:
+    """Append rows of named columns to a CSV file.
+
+    Args:
+        path: output file (parent folders are created).
+        columns: column names, in order.
+    """
+
+    def __init__(self, path: Path, columns: Sequence[str]) -> None:
+        self.path = path
+        self.columns = tuple(columns)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self._file = path.open("w", buffering=1, encoding="utf-8", newline="\n")
+        self._file.write(",".join(self.columns) + "\n")
+        self.rows = 0
+
+    def append(self, values: Sequence[float | str]) -> None:
+        """Write one row; ``values`` in column order."""
+        if len(values) != len(self.columns):
+            raise ValueError(f"row has {len(values)} values for {len(self.columns)} columns")
+        self._file.write(",".join(v if isinstance(v, str) else repr(float(v)) for v in values))
+        self._file.write("\n")
+        self.rows += 1
+
+    def close(self) -> None:
+        """Flush and close the file."""
+        if not self._file.closed:
+            self._file.close()
+
+    def __enter__(self) -> Recorder:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()

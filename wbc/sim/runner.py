@@ -1,0 +1,217 @@
+"""Scenario runner: builds robot, stance, plant and controller from a :class:`Scenario` and runs it.
+
+One tick: ``plant.state`` → controller → ``plant.step`` → recorder row. The run stops at the end
+of the scenario or at the first detected fall. A :class:`RunSummary` is returned (and printed by
+``wbc run``).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from datetime import datetime
+from pathlib import Path
+
+import numpy as np
+
+from wbc.config.scenario import JointPdConfig, Scenario
+from wbc.control.joint_pd import JointPD
+from wbc.exceptions import ModelError
+from wbc.model.robot import Robot, load_robot
+from wbc.model.robot_model import RobotModel
+from wbc.model.stance import compute_stance
+from wbc.plant.mujoco_plant import MujocoPlant, PlantState
+from wbc.plant.push import Push
+from wbc.sim.recorder import Recorder
+
+__all__ = ["RunSummary", "default_out_dir", "run_scenario", "build_plant"]
+
+LOG_FILE = "log.csv"
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """Outcome of a run.
+
+    Attributes:
+        scenario: scenario name.
+        robot: robot name.
+        mass: robot mass [kg].
+        simulated: simulated time after settling [s].
+        fell: a fall was detected.
+        fall_reason: why, or None.
+        fall_time: when [s], or None.
+        max_base_drift: largest horizontal base displacement from the settled stance [m].
+        max_com_speed: largest horizontal COM speed [m/s].
+        impulse_total: sum of the push impulses [N s], world axes.
+        ticks: control ticks run.
+        wall_time: wall-clock time of the loop [s].
+        log_path: the CSV log.
+    """
+
+    scenario: str
+    robot: str
+    mass: float
+    simulated: float
+    fell: bool
+    fall_reason: str | None
+    fall_time: float | None
+    max_base_drift: float
+    max_com_speed: float
+    impulse_total: tuple[float, float, float]
+    ticks: int
+    wall_time: float
+    log_path: Path
+
+    def lines(self) -> list[str]:
+        """Human-readable summary lines."""
+        outcome = (
+            f"FELL at t = {self.fall_time:.3f} s ({self.fall_reason})" if self.fell else "standing"
+        )
+        ix, iy, iz = self.impulse_total
+        return [
+            f"scenario      {self.scenario} ({self.robot}, {self.mass:.1f} kg)",
+            f"simulated     {self.simulated:.3f} s in {self.ticks} ticks, "
+            f"{self.wall_time:.2f} s wall ({self.simulated / max(self.wall_time, 1e-9):.2f}x real time)",
+            f"pushes        total impulse ({ix:.2f}, {iy:.2f}, {iz:.2f}) N s",
+            f"outcome       {outcome}",
+            f"base drift    {self.max_base_drift * 100:.2f} cm max (horizontal)",
+            f"COM speed     {self.max_com_speed:.3f} m/s max (horizontal)",
+            f"log           {self.log_path}",
+        ]
+
+
+def default_out_dir(scenario: Scenario, root: Path = Path("runs")) -> Path:
+    """A fresh output folder ``runs/<name>-<YYYYmmdd-HHMMSS>`` (suffixed if it exists)."""
+    stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
+    out = root / f"{scenario.name}-{stamp}"
+    k = 1
+    while out.exists():
+        out = root / f"{scenario.name}-{stamp}-{k}"
+        k += 1
+    return out
+
+
+def _pushes(scenario: Scenario) -> list[Push]:
+    return [
+        Push(p.body, tuple(p.point), tuple(p.force), p.start, p.duration)  # type: ignore[arg-type]
+        for p in scenario.pushes
+    ]
+
+
+def build_plant(scenario: Scenario, robot: Robot) -> MujocoPlant:
+    """Plant for ``scenario``; a push on a body the robot lacks is reported at its YAML line.
+
+    Raises:
+        ConfigError: a push names an unknown body (the message lists the bodies).
+    """
+    plant = MujocoPlant(
+        robot,
+        period=scenario.control.period,
+        substeps=scenario.control.substeps,
+        min_base_height=scenario.fall.min_base_height,
+    )
+    for index, push in enumerate(_pushes(scenario)):
+        try:
+            plant.add_push(push)
+        except ModelError:
+            raise scenario.source.error(
+                ("pushes", index, "body"),
+                f"{push.body!r} is not a body of {robot.name}",
+                allowed=plant.body_names(),
+            ) from None
+    return plant
+
+
+_COLUMNS_STATE = (
+    "t",
+    "base_x",
+    "base_y",
+    "base_z",
+    "com_x",
+    "com_y",
+    "com_z",
+    "comd_x",
+    "comd_y",
+    "comd_z",
+    "cop_meas_x",
+    "cop_meas_y",
+    "cop_left_x",
+    "cop_left_y",
+    "cop_right_x",
+    "cop_right_y",
+    "fz_left",
+    "fz_right",
+)
+
+
+def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
+    """Run ``scenario``; write ``log.csv`` into ``out_dir`` (a fresh ``runs/...`` if None)."""
+    robot = load_robot(scenario.robot)
+    stance = compute_stance(robot, width=scenario.stance.width, stagger=scenario.stance.stagger)
+    plant = build_plant(scenario, robot)
+    model = RobotModel(robot)
+    config = scenario.controller
+    if not isinstance(config, JointPdConfig):  # pragma: no cover - one controller type today
+        raise ModelError(f"controller type {config.type!r} is not available")
+    controller = JointPD(
+        model,
+        stance.q[model.actuated_v + 1],
+        kp=config.kp,
+        kd=config.kd,
+        gravity_compensation=config.gravity_compensation,
+    )
+
+    def control(state: PlantState) -> np.ndarray:
+        return controller.compute(state.q, state.v)
+
+    state = plant.reset(stance.q, settle_time=scenario.stance.settle_time, hold=control)
+    out = out_dir if out_dir is not None else default_out_dir(scenario)
+    joints = robot.description.joint_names
+    columns = (
+        _COLUMNS_STATE
+        + tuple(f"tau_{j}" for j in joints)
+        + tuple(f"tau_applied_{j}" for j in joints)
+    )
+    base0 = state.q[:2].copy()
+    max_drift = 0.0
+    max_speed = 0.0
+    ticks = round(scenario.duration / scenario.control.period)
+    every = scenario.log.every
+    wall0 = time.perf_counter()
+    tick = 0
+    with Recorder(out / LOG_FILE, columns) as recorder:
+        for tick in range(1, ticks + 1):
+            tau = control(state)  # also updates the model at the state's (q, v)
+            com, vcom = model.com, model.vcom
+            state = plant.step(tau)
+            if (tick - 1) % every == 0:
+                c = state.contacts
+                recorder.append(
+                    (
+                        state.t, *state.q[:3], *com, *vcom,
+                        *c.cop_world[:2], *c.cop_feet_world[0, :2], *c.cop_feet_world[1, :2],
+                        *c.normal_force, *state.tau_clamped, *state.tau_applied,
+                    )
+                )
+            max_drift = max(max_drift, float(np.linalg.norm(state.q[:2] - base0)))
+            max_speed = max(max_speed, float(np.linalg.norm(vcom[:2])))
+            if state.fallen:
+                break
+    wall = time.perf_counter() - wall0
+    impulse = np.sum([p.impulse_world for p in _pushes(scenario)], axis=0) if scenario.pushes else np.zeros(3)
+    return RunSummary(
+        scenario=scenario.name,
+        robot=robot.name,
+        mass=robot.mass,
+        simulated=state.t,
+        fell=state.fallen,
+        fall_reason=state.fall_reason,
+        fall_time=state.t if state.fallen else None,
+        max_base_drift=max_drift,
+        max_com_speed=max_speed,
+        impulse_total=tuple(float(x) for x in impulse),  # type: ignore[arg-type]
+        ticks=tick,
+        wall_time=wall,
+        log_path=out / LOG_FILE,
+    )

@@ -46,8 +46,10 @@ def main() -> None:
     parser.add_argument("--ticks", type=int, default=3000)
     parser.add_argument("--substeps", type=int, default=1)
     args = parser.parse_args()
-    print(f"{'robot':<12} {'median µs':>10} {'p95 µs':>8} {'max µs':>8}  ticks={args.ticks} "
-          f"substeps={args.substeps}")
+    print(
+        f"{'robot':<12} {'median µs':>10} {'p95 µs':>8} {'max µs':>8}  ticks={args.ticks} "
+        f"substeps={args.substeps}"
+    )
     for name in robot_names():
         t = bench(name, args.ticks, args.substeps)
         print(f"{name:<12} {np.median(t):10.1f} {np.percentile(t, 95):8.1f} {t.max():8.1f}")

@@ -35,7 +35,9 @@ class Standing:
     controller: JointPD
     state: PlantState
 
-    def run(self, seconds: float, on_tick: Callable[[PlantState], None] | None = None) -> PlantState:
+    def run(
+        self, seconds: float, on_tick: Callable[[PlantState], None] | None = None
+    ) -> PlantState:
         state = self.state
         for _ in range(round(seconds / self.plant.period)):
             state = self.plant.step(self.controller.compute(state.q, state.v))

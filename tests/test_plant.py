@@ -83,7 +83,7 @@ def test_push_on_ground_momentum_balance(name: str) -> None:
     p0 = model.mass * model.vcom.copy()
     contact_impulse = np.zeros(3)
 
-    def accumulate(s):  # noqa: ANN001, ANN202
+    def accumulate(s):
         contact_impulse[:] += s.contacts.force_total_world * plant.period
 
     state = standing.run(0.3, on_tick=accumulate)
@@ -118,7 +118,7 @@ def test_divergence_raises_instead_of_silent_reset() -> None:
 
 def test_push_on_unknown_body_is_a_clear_error() -> None:
     robot = get_robot(ROBOTS[0])
-    with pytest.raises(ModelError, match="bodies are: .*"):
+    with pytest.raises(ModelError, match=r"bodies are: .*phantom|bodies are: .*base_link"):
         MujocoPlant(robot, pushes=(Push("no_such_body", (0, 0, 0), (1, 0, 0), 0.0, 0.1),))
 
 

@@ -26,10 +26,14 @@ def _cmd_models(args: argparse.Namespace) -> int:
     names = args.names or list(robot_names())
     for name in names:
         get_description(name)  # unknown names fail before any loading
-    header = f"{'robot':<12} {'mass kg':>8} {'nq':>3} {'nv':>3} {'sole LxW m':>12} {'torque limits N m':>18}"
+    robots = [load_robot(name) for name in names]  # and broken files before any output
+    header = (
+        f"{'robot':<12} {'mass kg':>8} {'nq':>3} {'nv':>3} {'sole LxW m':>12} "
+        f"{'torque limits N m':>18}"
+    )
     print(header)
-    for name in names:
-        robot = load_robot(name)
+    for robot in robots:
+        name = robot.name
         half = robot.sole_half_size()
         limits = robot.torque_limits()
         print(
@@ -83,7 +87,9 @@ def _parser() -> argparse.ArgumentParser:
     validate.set_defaults(func=_cmd_validate)
     run = sub.add_parser("run", help="run a scenario in MuJoCo and print a summary")
     run.add_argument("file", metavar="FILE.yaml")
-    run.add_argument("--out", metavar="DIR", help="output folder (default: a fresh runs/<name>-<time>)")
+    run.add_argument(
+        "--out", metavar="DIR", help="output folder (default: a fresh runs/<name>-<time>)"
+    )
     run.set_defaults(func=_cmd_run)
     return parser
 

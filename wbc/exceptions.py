@@ -7,12 +7,12 @@ above all) can catch one root class and print a one-line message instead of a tr
 from __future__ import annotations
 
 __all__ = [
-    "WbcError",
     "ConfigError",
-    "ModelError",
     "InfeasibleProblem",
-    "SolverError",
+    "ModelError",
     "SimulationDiverged",
+    "SolverError",
+    "WbcError",
 ]
 
 

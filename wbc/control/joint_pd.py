@@ -52,7 +52,9 @@ class JointPD:
 
     def compute(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Torques (nj,) [N m] for state (q, v) in Pinocchio conventions."""
-        joints_q = q[self.model.actuated_v + 1]  # one-dof joints after the free flyer: idx_q = idx_v + 1
+        joints_q = q[
+            self.model.actuated_v + 1
+        ]  # one-dof joints after the free flyer: idx_q = idx_v + 1
         tau = self.kp * (self.q_ref - joints_q) - self.kd * v[self.model.actuated_v]
         if self.gravity_compensation:
             self.model.update(q, v)

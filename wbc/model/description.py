@@ -1,6 +1,7 @@
-"""Robot description: what the rest of wbc needs to know about a robot, independent of how it is built.
+"""Robot description: what wbc needs to know about a robot, independent of how it is built.
 
-A :class:`RobotDescription` is a recipe: it builds the MuJoCo side (an ``MjSpec`` of the robot alone,
+A :class:`RobotDescription` is a recipe: it builds the MuJoCo side (an ``MjSpec`` of the robot
+alone,
 without ground) and the Pinocchio side (a ``pinocchio.Model`` with a free-flyer root) from the same
 source files, and names the frames and joints the controller uses. Sole frames are MuJoCo *sites*
 and Pinocchio *frames* of the same name, placed at the centre of the sole's bottom face, z up,
@@ -15,7 +16,7 @@ from dataclasses import dataclass
 import mujoco
 import pinocchio as pin
 
-__all__ = ["RobotDescription", "SOLE_FRAMES"]
+__all__ = ["SOLE_FRAMES", "RobotDescription"]
 
 #: Sole frame names, paper order: index 0 = left, 1 = right.
 SOLE_FRAMES: tuple[str, str] = ("left_sole", "right_sole")

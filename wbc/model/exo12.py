@@ -52,7 +52,7 @@ def _build_mjspec() -> mujoco.MjSpec:
     try:
         return mujoco.MjSpec.from_file(str(path))
     except ValueError as exc:
-        raise ModelError(f"exo12: {path}: {exc}") from exc
+        raise ModelError(f"exo12: {path}: {' '.join(str(exc).split())}") from exc
 
 
 def _build_pinocchio() -> pin.Model:
@@ -60,7 +60,8 @@ def _build_pinocchio() -> pin.Model:
     try:
         return pin.buildModelFromMJCF(str(path))
     except (ValueError, RuntimeError) as exc:
-        raise ModelError(f"exo12: Pinocchio cannot parse {path}: {exc}") from exc
+        message = " ".join(str(exc).split())
+        raise ModelError(f"exo12: Pinocchio cannot parse {path}: {message}") from exc
 
 
 def _standing_posture() -> dict[str, float]:

@@ -10,7 +10,7 @@ from wbc.model.description import RobotDescription
 from wbc.model.exo12 import EXO12
 from wbc.model.talos_legs import TALOS_LEGS
 
-__all__ = ["ROBOTS", "robot_names", "get_description"]
+__all__ = ["ROBOTS", "get_description", "robot_names"]
 
 ROBOTS: dict[str, RobotDescription] = {d.name: d for d in (EXO12, TALOS_LEGS)}
 
@@ -29,4 +29,6 @@ def get_description(name: str) -> RobotDescription:
     try:
         return ROBOTS[name]
     except KeyError:
-        raise ModelError(f"unknown robot {name!r}; robots are: {', '.join(robot_names())}") from None
+        raise ModelError(
+            f"unknown robot {name!r}; robots are: {', '.join(robot_names())}"
+        ) from None

@@ -16,7 +16,7 @@ import pinocchio as pin
 from wbc.exceptions import ModelError
 from wbc.model.description import SOLE_FRAMES, RobotDescription
 
-__all__ = ["Robot", "load_robot", "add_site_frames"]
+__all__ = ["Robot", "add_site_frames", "load_robot"]
 
 
 @dataclass(frozen=True)
@@ -90,8 +90,14 @@ def add_site_frames(pin_model: pin.Model, mj_model: mujoco.MjModel) -> None:
         placement = body_frame.placement * pin.SE3(rotation, mj_model.site_pos[site_id].copy())
         body_frame_id = pin_model.getFrameId(body, pin.FrameType.BODY)
         pin_model.addFrame(
-            pin.Frame(name, body_frame.parentJoint, body_frame_id, placement, pin.FrameType.OP_FRAME)
+            pin.Frame(
+                name, body_frame.parentJoint, body_frame_id, placement, pin.FrameType.OP_FRAME
+            )
         )
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split())
 
 
 def load_robot(name: str) -> Robot:
@@ -109,13 +115,13 @@ def load_robot(name: str) -> Robot:
     except ModelError:
         raise
     except (ValueError, OSError) as exc:
-        raise ModelError(f"{name}: MuJoCo cannot load the model: {exc}") from exc
+        raise ModelError(f"{name}: MuJoCo cannot load the model: {_one_line(exc)}") from exc
     try:
         pin_model = description.build_pinocchio()
     except ModelError:
         raise
     except (ValueError, RuntimeError, OSError) as exc:
-        raise ModelError(f"{name}: Pinocchio cannot load the model: {exc}") from exc
+        raise ModelError(f"{name}: Pinocchio cannot load the model: {_one_line(exc)}") from exc
     add_site_frames(pin_model, mj_model)
     for frame in SOLE_FRAMES:
         if not pin_model.existFrame(frame):

@@ -41,7 +41,10 @@ class RobotModel:
         self.nv = self.model.nv
         self.sole_frame_ids = tuple(self.model.getFrameId(f) for f in SOLE_FRAMES)
         self.actuated_v = np.array(
-            [self.model.joints[self.model.getJointId(j)].idx_v for j in robot.description.joint_names]
+            [
+                self.model.joints[self.model.getJointId(j)].idx_v
+                for j in robot.description.joint_names
+            ]
         )
         self.J_soles = np.zeros((len(SOLE_FRAMES), 6, self.nv))
         self.M = np.zeros((self.nv, self.nv))

@@ -54,7 +54,7 @@ def compute_stance(
     tolerance: float = 1e-10,
     max_iterations: int = 200,
 ) -> Stance:
-    """Standing configuration with flat soles at :func:`sole_targets` and the COM above their centre.
+    """Standing configuration: flat soles at :func:`sole_targets`, the COM above their centre.
 
     Raises:
         ModelError: the IK does not converge (feet out of reach).

@@ -26,7 +26,7 @@ import pinocchio as pin
 from wbc.exceptions import ModelError
 from wbc.model.description import RobotDescription
 
-__all__ = ["TALOS_LEGS", "talos_data_dir", "legs_urdf_text"]
+__all__ = ["TALOS_LEGS", "legs_urdf_text", "talos_data_dir"]
 
 _SIDES = ("left", "right")
 _JOINTS = tuple(f"leg_{side}_{i}_joint" for side in _SIDES for i in range(1, 7))
@@ -120,7 +120,9 @@ def _srdf_data() -> tuple[dict[str, float], dict[str, float]]:
             name = joint.get("name", "")
             if name in _JOINTS:
                 # reflected rotor inertia [kg m^2] = rotor inertia * gear ratio^2
-                armature[name] = float(joint.get("mass", "0")) * float(joint.get("gear_ratio", "1")) ** 2
+                armature[name] = (
+                    float(joint.get("mass", "0")) * float(joint.get("gear_ratio", "1")) ** 2
+                )
     return posture, armature
 
 

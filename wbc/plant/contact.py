@@ -5,8 +5,8 @@ elliptic cones it is ``efc_force`` at the contact's ``efc_address``); ``contact.
 frame's axes as rows (normal first), so :math:`f_{world} = F^T f_{contact}`. That force is the one
 exerted on ``geom2``; it is negated when the sole is ``geom1``. Forces are summed per foot as a
 wrench about the sole frame origin :math:`o` in world axes,
-:math:`m_o = \\sum_i (p_i - o) \\times f_i`. The COP on the ground plane :math:`z = z_g` is the point
-where the horizontal moment vanishes:
+:math:`m_o = \\sum_i (p_i - o) \\times f_i`. The COP on the ground plane :math:`z = z_g` is the
+point where the horizontal moment vanishes:
 
 .. math::
    x_{cop} = o_x - \\frac{m_y + (o_z - z_g) f_x}{f_z}, \\qquad
@@ -24,7 +24,6 @@ import mujoco
 import numpy as np
 
 __all__ = ["ContactMeasurement", "ContactSensor", "cop_on_ground"]
-
 
 
 @dataclass(frozen=True)
@@ -163,8 +162,14 @@ class ContactSensor:
         for k in range(n_feet):
             (fx, fy, fz), (mx, my, mz), (ox, oy, oz) = F[k], M[k], origins[k]
             # moment about the sole origin: m_o = m_0 - o × f
-            wrench[k] = (fx, fy, fz, mx - (oy * fz - oz * fy), my - (oz * fx - ox * fz),
-                         mz - (ox * fy - oy * fx))
+            wrench[k] = (
+                fx,
+                fy,
+                fz,
+                mx - (oy * fz - oz * fy),
+                my - (oz * fx - ox * fz),
+                mz - (ox * fy - oy * fx),
+            )
             cops[k] = self._cop(fx, fy, fz, mx, my)
         total = [sum(f[j] for f in F) for j in range(3)]
         cop = self._cop(total[0], total[1], total[2], sum(m[0] for m in M), sum(m[1] for m in M))

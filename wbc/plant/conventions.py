@@ -80,7 +80,9 @@ class JointMap:
                 f"MuJoCo (nq={mj_model.nq}, nv={mj_model.nv}) and Pinocchio "
                 f"(nq={pin_model.nq}, nv={pin_model.nv}) sizes differ"
             )
-        free = [j for j in range(mj_model.njnt) if mj_model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
+        free = [
+            j for j in range(mj_model.njnt) if mj_model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE
+        ]
         if len(free) != 1:
             raise ModelError(f"expected one MuJoCo free joint, found {len(free)}")
         if pin_model.joints[1].shortname() != "JointModelFreeFlyer":
@@ -175,7 +177,7 @@ class JointMap:
 
     # --- dynamics ------------------------------------------------------------------------------
     def velocity_transform(self, q: np.ndarray) -> np.ndarray:
-        """T (nv, nv) such that :math:`v_{mj} = T v_{pin}`, rows in MuJoCo order, columns in Pinocchio's."""
+        """T (nv, nv), :math:`v_{mj} = T v_{pin}`: rows in MuJoCo order, columns in Pinocchio's."""
         T = np.zeros((self.nv, self.nv))
         d = self.mj_free_dof
         T[d : d + 3, 0:3] = self.base_rotation(q)
@@ -188,7 +190,9 @@ class JointMap:
         T = self.velocity_transform(q)
         return T.T @ M_mj @ T
 
-    def bias_pin(self, q: np.ndarray, v: np.ndarray, M_mj: np.ndarray, h_mj: np.ndarray) -> np.ndarray:
+    def bias_pin(
+        self, q: np.ndarray, v: np.ndarray, M_mj: np.ndarray, h_mj: np.ndarray
+    ) -> np.ndarray:
         """:math:`h_{pin} = T^T (h_{mj} + M_{mj} \\dot T v_{pin})` (nv,)."""
         T = self.velocity_transform(q)
         Tdot_v = np.zeros(self.nv)

@@ -154,7 +154,13 @@ class MujocoPlant:
             )
         start, end = push.tick_window(self.period)
         self._pushes.append(
-            (body, np.asarray(push.point_body, float), np.asarray(push.force_world, float), start, end)
+            (
+                body,
+                np.asarray(push.point_body, float),
+                np.asarray(push.force_world, float),
+                start,
+                end,
+            )
         )
 
     def _apply_pushes(self) -> None:

@@ -1,4 +1,4 @@
-"""The simulated world around a robot: a flat ground plane and a light, added to the robot's MjSpec."""
+"""The world around a robot: a flat ground plane and a light, added to the robot's MjSpec."""
 
 from __future__ import annotations
 

@@ -24,7 +24,7 @@ from wbc.plant.mujoco_plant import MujocoPlant, PlantState
 from wbc.plant.push import Push
 from wbc.sim.recorder import Recorder
 
-__all__ = ["RunSummary", "default_out_dir", "run_scenario", "build_plant"]
+__all__ = ["RunSummary", "build_plant", "default_out_dir", "run_scenario"]
 
 LOG_FILE = "log.csv"
 
@@ -69,10 +69,11 @@ class RunSummary:
             f"FELL at t = {self.fall_time:.3f} s ({self.fall_reason})" if self.fell else "standing"
         )
         ix, iy, iz = self.impulse_total
+        speed = self.simulated / max(self.wall_time, 1e-9)
         return [
             f"scenario      {self.scenario} ({self.robot}, {self.mass:.1f} kg)",
             f"simulated     {self.simulated:.3f} s in {self.ticks} ticks, "
-            f"{self.wall_time:.2f} s wall ({self.simulated / max(self.wall_time, 1e-9):.2f}x real time)",
+            f"{self.wall_time:.2f} s wall ({speed:.2f}x real time)",
             f"pushes        total impulse ({ix:.2f}, {iy:.2f}, {iz:.2f}) N s",
             f"outcome       {outcome}",
             f"base drift    {self.max_base_drift * 100:.2f} cm max (horizontal)",
@@ -189,9 +190,16 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
                 c = state.contacts
                 recorder.append(
                     (
-                        state.t, *state.q[:3], *com, *vcom,
-                        *c.cop_world[:2], *c.cop_feet_world[0, :2], *c.cop_feet_world[1, :2],
-                        *c.normal_force, *state.tau_clamped, *state.tau_applied,
+                        state.t,
+                        *state.q[:3],
+                        *com,
+                        *vcom,
+                        *c.cop_world[:2],
+                        *c.cop_feet_world[0, :2],
+                        *c.cop_feet_world[1, :2],
+                        *c.normal_force,
+                        *state.tau_clamped,
+                        *state.tau_applied,
                     )
                 )
             max_drift = max(max_drift, float(np.linalg.norm(state.q[:2] - base0)))
@@ -199,7 +207,11 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
             if state.fallen:
                 break
     wall = time.perf_counter() - wall0
-    impulse = np.sum([p.impulse_world for p in _pushes(scenario)], axis=0) if scenario.pushes else np.zeros(3)
+    impulse = (
+        np.sum([p.impulse_world for p in _pushes(scenario)], axis=0)
+        if scenario.pushes
+        else np.zeros(3)
+    )
     return RunSummary(
         scenario=scenario.name,
         robot=robot.name,

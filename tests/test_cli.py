@@ -1,0 +1,149 @@
+"""The ``wbc`` command: listings, validation, runs, and one-line errors with exit status 2."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from wbc.cli import main
+from wbc.model.registry import robot_names
+
+ROOT = Path(__file__).resolve().parents[1]
+TASKS = sorted((ROOT / "tasks").glob("*.yaml"))
+
+
+def _line_of(text: str, needle: str) -> int:
+    return next(i for i, line in enumerate(text.splitlines(), 1) if needle in line)
+
+
+def _write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "scenario.yaml"
+    path.write_text(text)
+    return path
+
+
+GOOD = """\
+robot: exo12
+duration: 0.3
+stance:
+  width: 0.22
+  settle_time: 0.1
+pushes:
+  - body: phantom
+    force: [50.0, 0.0, 0.0]
+    start: 0.05
+    duration: 0.1
+"""
+
+
+def test_models_lists_every_robot(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["models"]) == 0
+    out = capsys.readouterr().out
+    for name in robot_names():
+        assert name in out
+    assert "83.00" in out  # exo12 mass [kg]
+
+
+def test_models_unknown_robot_lists_robots(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["models", "exo13"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert "exo13" in err and all(name in err for name in robot_names())
+
+
+@pytest.mark.parametrize("path", TASKS, ids=[p.name for p in TASKS])
+def test_shipped_scenarios_validate(path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["validate", str(path)]) == 0
+    assert "ok" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("text", "needle", "expected"),
+    [
+        (GOOD.replace("    force:", "    forse:"), "forse", "pushes[0].forse: unknown key"),
+        (GOOD.replace("robot: exo12", "robot: exo13"), "robot:", "exo12, talos_legs"),
+        (GOOD.replace("duration: 0.3", "duration: fast"), "duration: fast", "duration"),
+        (GOOD.replace("    start: 0.05\n", ""), "- body", "missing required key 'start'"),
+    ],
+    ids=["unknown-key", "unknown-robot", "wrong-type", "missing-field"],
+)
+def test_validate_errors_name_file_line_and_key(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], text: str, needle: str, expected: str
+) -> None:
+    path = _write(tmp_path, text)
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert f"{path}:{_line_of(text, needle)}:" in err
+    assert expected in err
+
+
+def test_run_push_on_missing_body_is_config_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    text = GOOD.replace("body: phantom", "body: backpack")
+    path = _write(tmp_path, text)
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert f"{path}:{_line_of(text, 'backpack')}: pushes[0].body" in err
+    assert "phantom" in err and "pelvis" in err  # the allowed bodies are listed
+
+
+def test_run_writes_log_pandas_reads(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = _write(tmp_path, GOOD)
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 0
+    stdout = capsys.readouterr().out
+    assert "standing" in stdout
+    log = pd.read_csv(out / "log.csv")
+    assert len(log) == 300
+    assert log["t"].iloc[-1] == pytest.approx(0.3)
+    for column in ("com_x", "cop_meas_x", "fz_left", "tau_left_knee", "tau_applied_right_knee"):
+        assert column in log.columns
+    # Weight carried by the feet: mean total normal force = m g within 1 %.
+    assert (log["fz_left"] + log["fz_right"]).mean() == pytest.approx(83.0 * 9.81, rel=0.01)
+
+
+def test_missing_model_file_is_model_error(tmp_path: Path) -> None:
+    env = dict(os.environ, WBC_MODELS_DIR=str(tmp_path))
+    proc = subprocess.run(
+        [sys.executable, "-m", "wbc", "models", "exo12"],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+    assert "exo12.xml" in proc.stderr and "not found" in proc.stderr
+
+
+def test_malformed_model_file_is_model_error(tmp_path: Path) -> None:
+    (tmp_path / "exo12").mkdir()
+    (tmp_path / "exo12" / "exo12.xml").write_text("<mujoco><worldbody><body name='x'>")
+    env = dict(os.environ, WBC_MODELS_DIR=str(tmp_path))
+    proc = subprocess.run(
+        [sys.executable, "-m", "wbc", "models", "exo12"],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+    assert proc.stderr.startswith("wbc: error: exo12:") and "exo12.xml" in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_bad_command_line_exits_2() -> None:
+    proc = subprocess.run(
+        [sys.executable, "-m", "wbc", "run"], capture_output=True, text=True, check=False
+    )
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr

@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import time
 
+import mujoco
 import numpy as np
 
 from wbc.control.joint_pd import JointPD
@@ -41,6 +42,29 @@ def bench(name: str, ticks: int, substeps: int) -> np.ndarray:
     return times
 
 
+def breakdown(name: str, calls: int) -> dict[str, float]:
+    """Median µs of each part of a tick, each timed alone at a settled stance."""
+    robot = load_robot(name)
+    stance = compute_stance(robot, width=0.2)
+    plant = MujocoPlant(robot)
+    plant.reset(stance.q, settle_time=0.3)
+    parts = {
+        "mj_step": lambda: mujoco.mj_step(plant.model, plant.data),
+        "contacts": lambda: plant.contact_sensor.measure(plant.data),
+        "state": plant.state,
+    }
+    out = {}
+    clock = time.perf_counter_ns
+    for label, call in parts.items():
+        times = np.empty(calls)
+        for k in range(calls):
+            t0 = clock()
+            call()
+            times[k] = (clock() - t0) * 1e-3
+        out[label] = float(np.median(times))
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ticks", type=int, default=3000)
@@ -53,6 +77,10 @@ def main() -> None:
     for name in robot_names():
         t = bench(name, args.ticks, args.substeps)
         print(f"{name:<12} {np.median(t):10.1f} {np.percentile(t, 95):8.1f} {t.max():8.1f}")
+    print("breakdown, median µs of each part timed alone:")
+    for name in robot_names():
+        parts = breakdown(name, args.ticks)
+        print(f"{name:<12} " + "  ".join(f"{k} {v:.1f}" for k, v in parts.items()))
 
 
 if __name__ == "__main__":

@@ -1,0 +1,1 @@
+"""The paper's instantaneous-capture-point (ICP) balance layer: geometry, LIP/ICP, cases, α."""

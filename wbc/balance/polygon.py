@@ -1,0 +1,159 @@
+"""Convex polygons in the ground plane: support polygon and stability zone geometry.
+
+A :class:`ConvexPolygon` holds its vertices counter-clockwise. Degenerate hulls are kept honestly:
+one point (a single contact point), two points (a segment: collinear input), or a proper polygon.
+Every query (containment, Euclidean projection, signed distance to the boundary) is defined for
+all three. Coordinates are world x, y [m].
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+__all__ = ["ConvexPolygon", "project_onto_segment"]
+
+_EPS = 1e-12
+
+
+def project_onto_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Closest point of segment [a, b] to p.
+
+    .. math:: \\mathrm{proj}(p) = a + \\mathrm{clip}\\left(\\frac{(p-a)\\cdot(b-a)}{|b-a|^2}, 0, 1\\right)(b-a)
+    """
+    ab = b - a
+    denom = float(ab @ ab)
+    if denom < _EPS:
+        return a.copy()
+    s = min(1.0, max(0.0, float((p - a) @ ab) / denom))
+    return a + s * ab
+
+
+@dataclass(frozen=True)
+class ConvexPolygon:
+    """Convex polygon, vertices counter-clockwise, shape (n, 2); n = 1 or 2 for degenerate hulls.
+
+    Build with :meth:`hull` from any points.
+    """
+
+    vertices: np.ndarray
+
+    @classmethod
+    def hull(cls, points: np.ndarray, tolerance: float = 1e-9) -> ConvexPolygon:
+        """Convex hull of ``points`` (m, 2); collinear input gives a segment, one point a point.
+
+        Raises:
+            ValueError: no points.
+        """
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        if len(pts) == 0:
+            raise ValueError("convex hull of no points")
+        unique = _unique(pts, tolerance)
+        if len(unique) == 1:
+            return cls(unique)
+        if len(unique) >= 3:
+            try:
+                hull = ConvexHull(unique)
+                area = hull.volume
+                if area > tolerance * max(1.0, _diameter(unique)):
+                    return cls(unique[hull.vertices])  # scipy gives 2-D hulls counter-clockwise
+            except QhullError:
+                pass
+        # Collinear: the two extreme points along the principal direction.
+        direction = unique[np.argmax(np.linalg.norm(unique - unique[0], axis=1))] - unique[0]
+        direction /= np.linalg.norm(direction)
+        s = (unique - unique[0]) @ direction
+        return cls(np.array([unique[np.argmin(s)], unique[np.argmax(s)]]))
+
+    # --- basic properties ----------------------------------------------------------------------
+    @property
+    def is_degenerate(self) -> bool:
+        """True for a point or a segment."""
+        return len(self.vertices) < 3
+
+    @property
+    def area(self) -> float:
+        """Area [m²] (shoelace formula); 0 for a degenerate polygon."""
+        if self.is_degenerate:
+            return 0.0
+        x, y = self.vertices[:, 0], self.vertices[:, 1]
+        return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+    @property
+    def centroid(self) -> np.ndarray:
+        """Area centroid (2,) [m]; the midpoint/point itself when degenerate."""
+        if self.is_degenerate:
+            return self.vertices.mean(axis=0)
+        x, y = self.vertices[:, 0], self.vertices[:, 1]
+        xn, yn = np.roll(x, -1), np.roll(y, -1)
+        cross = x * yn - xn * y
+        a6 = 3.0 * cross.sum()
+        return np.array([((x + xn) * cross).sum() / a6, ((y + yn) * cross).sum() / a6])
+
+    def edges(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Boundary segments (a, b), counter-clockwise (one segment for a segment polygon)."""
+        v = self.vertices
+        if len(v) == 1:
+            return [(v[0], v[0])]
+        if len(v) == 2:
+            return [(v[0], v[1])]
+        return [(v[i], v[(i + 1) % len(v)]) for i in range(len(v))]
+
+    # --- queries -------------------------------------------------------------------------------
+    def contains(self, p: np.ndarray, tolerance: float = 1e-9) -> bool:
+        """True if p (2,) is inside or on the boundary (within ``tolerance`` [m])."""
+        return self.signed_distance(p) >= -tolerance
+
+    def boundary_point(self, p: np.ndarray) -> np.ndarray:
+        """Closest point of the boundary to p (2,)."""
+        p = np.asarray(p, dtype=float)
+        best, best_d = self.vertices[0], np.inf
+        for a, b in self.edges():
+            c = project_onto_segment(p, a, b)
+            d = float(np.linalg.norm(p - c))
+            if d < best_d:
+                best, best_d = c, d
+        return best
+
+    def signed_distance(self, p: np.ndarray) -> float:
+        """Distance from p to the boundary [m]: positive inside, negative outside, 0 on it.
+
+        A degenerate polygon has no interior: the value is minus the distance to it.
+        """
+        p = np.asarray(p, dtype=float)
+        d = float(np.linalg.norm(p - self.boundary_point(p)))
+        if self.is_degenerate:
+            return -d
+        return d if self._strictly_inside(p) else -d
+
+    def _strictly_inside(self, p: np.ndarray) -> bool:
+        v = self.vertices
+        e = np.roll(v, -1, axis=0) - v
+        w = p - v
+        return bool(np.all(e[:, 0] * w[:, 1] - e[:, 1] * w[:, 0] > 0.0))
+
+    def project(self, p: np.ndarray) -> np.ndarray:
+        """Euclidean projection of p onto the polygon (p itself when inside) (2,)."""
+        p = np.asarray(p, dtype=float)
+        if not self.is_degenerate and self._strictly_inside(p):
+            return p.copy()
+        return self.boundary_point(p)
+
+    def scaled(self, ratio: float) -> ConvexPolygon:
+        """The polygon scaled by ``ratio`` about its centroid: :math:`v' = c + r (v - c)`."""
+        c = self.centroid
+        return ConvexPolygon(c + ratio * (self.vertices - c))
+
+
+def _unique(points: np.ndarray, tolerance: float) -> np.ndarray:
+    kept: list[np.ndarray] = []
+    for p in points:
+        if all(np.linalg.norm(p - k) > tolerance for k in kept):
+            kept.append(p)
+    return np.array(kept)
+
+
+def _diameter(points: np.ndarray) -> float:
+    return float(np.max(np.linalg.norm(points[:, None] - points[None], axis=2)))

@@ -141,6 +141,35 @@ class ConvexPolygon:
             return p.copy()
         return self.boundary_point(p)
 
+    def shrunk(self, margin: float) -> ConvexPolygon:
+        """The polygon with every edge moved inward by ``margin`` [m] (its inner parallel set).
+
+        Each vertex becomes the intersection of its two neighbouring edges' offset lines; an edge
+        whose offset vanishes (margin too large for the polygon) collapses to the centroid.
+        """
+        if margin <= 0.0 or self.is_degenerate:
+            return self
+        v = self.vertices
+        n = len(v)
+        normals = []
+        for i in range(n):
+            e = v[(i + 1) % n] - v[i]
+            normals.append(np.array([-e[1], e[0]]) / np.linalg.norm(e))  # inward (CCW polygon)
+        out = []
+        for i in range(n):
+            n_prev, n_next = normals[i - 1], normals[i]
+            # Lines n·x = n·v + margin through the two edges meeting at v[i].
+            A = np.array([n_prev, n_next])
+            b = np.array([n_prev @ v[i] + margin, n_next @ v[i] + margin])
+            out.append(np.linalg.solve(A, b))
+        shrunk = ConvexPolygon.hull(np.array(out))
+        # Too large a margin turns the offset polygon inside out: fall back to the centroid.
+        if shrunk.is_degenerate or not all(self.contains(p) for p in shrunk.vertices):
+            return ConvexPolygon(self.centroid.reshape(1, 2))
+        if shrunk.area > self.area:
+            return ConvexPolygon(self.centroid.reshape(1, 2))
+        return shrunk
+
     def scaled(self, ratio: float) -> ConvexPolygon:
         """The polygon scaled by ``ratio`` about its centroid: :math:`v' = c + r (v - c)`."""
         c = self.centroid

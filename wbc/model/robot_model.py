@@ -31,6 +31,10 @@ class RobotModel:
         J_com: COM Jacobian (3, nv).
         sole_placements_world: sole frame placements (pin.SE3), foot order.
         J_soles: sole Jacobians, LOCAL_WORLD_ALIGNED, shape (n_feet, 6, nv).
+        base_rotation: base orientation, body to world (3, 3).
+        base_omega_world: base angular velocity in world axes (3,) [rad/s].
+        leg_v: per foot, the v indices of its leg's joints.
+        leg_joint_index: per foot, the same joints' positions in controller order.
     """
 
     def __init__(self, robot: Robot) -> None:
@@ -46,7 +50,21 @@ class RobotModel:
                 for j in robot.description.joint_names
             ]
         )
+        # Per foot: velocity indices of its leg's joints, and their positions in controller order.
+        self.leg_v: list[np.ndarray] = []
+        self.leg_joint_index: list[np.ndarray] = []
+        for fid in self.sole_frame_ids:
+            chain = [j for j in self.model.supports[self.model.frames[fid].parentJoint] if j > 1]
+            idx_v = [self.model.joints[j].idx_v for j in chain]
+            self.leg_v.append(np.array(idx_v))
+            self.leg_joint_index.append(
+                np.array([int(np.where(self.actuated_v == iv)[0][0]) for iv in idx_v])
+            )
         self.J_soles = np.zeros((len(SOLE_FRAMES), 6, self.nv))
+        self.q = pin.neutral(self.model)
+        self.v = np.zeros(self.nv)
+        self.base_rotation = np.eye(3)
+        self.base_omega_world = np.zeros(3)
         self.M = np.zeros((self.nv, self.nv))
         self.h = np.zeros(self.nv)
         self.com = np.zeros(3)
@@ -57,6 +75,8 @@ class RobotModel:
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Recompute every cached quantity at (q, v) in one Pinocchio pass."""
         model, data = self.model, self.data
+        self.q[:] = q
+        self.v[:] = v
         pin.computeAllTerms(model, data, q, v)
         pin.updateFramePlacements(model, data)
         self.M[:] = data.M
@@ -66,6 +86,8 @@ class RobotModel:
         self.vcom[:] = data.vcom[0]
         self.J_com[:] = data.Jcom
         self.sole_placements_world = [data.oMf[f] for f in self.sole_frame_ids]
+        self.base_rotation = data.oMi[1].rotation.copy()
+        self.base_omega_world = self.base_rotation @ v[3:6]
         for k, fid in enumerate(self.sole_frame_ids):
             self.J_soles[k] = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
 

@@ -1,0 +1,33 @@
+"""The three cases of §2.1: where the ICP is relative to the stability zone and support polygon."""
+
+from __future__ import annotations
+
+from enum import Enum
+
+import numpy as np
+
+from wbc.balance.polygon import ConvexPolygon
+
+__all__ = ["BalanceCase", "classify"]
+
+
+class BalanceCase(str, Enum):
+    """Balance case, written by name in logs.
+
+    * ``inside_sz``: stable, no correction (:math:`\\xi^d = \\xi`);
+    * ``outside_sz``: inside SP but outside SZ, the ICP is brought back onto SZ;
+    * ``outside_sp``: unstable, a step is prepared and taken.
+    """
+
+    INSIDE_SZ = "inside_sz"
+    OUTSIDE_SZ = "outside_sz"
+    OUTSIDE_SP = "outside_sp"
+
+
+def classify(icp_xy: np.ndarray, sp: ConvexPolygon, sz: ConvexPolygon) -> BalanceCase:
+    """Case of the ICP: a point on a boundary counts as inside it."""
+    if not sp.contains(icp_xy):
+        return BalanceCase.OUTSIDE_SP
+    if not sz.contains(icp_xy):
+        return BalanceCase.OUTSIDE_SZ
+    return BalanceCase.INSIDE_SZ

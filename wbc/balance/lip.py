@@ -1,0 +1,88 @@
+"""Linear inverted pendulum (LIP) and instantaneous capture point (ICP), eqs. (2)–(13) of the paper.
+
+All points are ground-plane vectors (2,) [m] in world x, y; :math:`\\omega_0 = \\sqrt{g/z_{COM}}`
+[1/s]. Under the LIP (constant COM height, torque-free COP):
+
+.. math::
+   \\ddot x = \\omega_0^2 (x - p)                 \\quad (3)\\qquad
+   \\xi = x + \\dot x / \\omega_0                  \\quad (2)\\qquad
+   \\dot x = -\\omega_0 (x - \\xi)                 \\quad (4)\\qquad
+   \\dot \\xi = \\omega_0 (\\xi - p)               \\quad (5)
+
+with :math:`x` the ground projection of the COM, :math:`p` the COP, :math:`\\xi` the ICP.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = [
+    "GRAVITY",
+    "omega0",
+    "icp",
+    "icp_extrapolate",
+    "cop_for_icp_rate",
+    "com_acceleration",
+    "correction_force",
+]
+
+#: Gravitational acceleration [m/s²] (magnitude).
+GRAVITY = 9.81
+
+
+def omega0(z_com: float, g: float = GRAVITY) -> float:
+    """Natural frequency of the LIP, :math:`\\omega_0 = \\sqrt{g / z_{COM}}` [1/s].
+
+    Args:
+        z_com: COM height above the ground [m], > 0.
+        g: gravity [m/s²].
+    """
+    if z_com <= 0.0:
+        raise ValueError(f"COM height must be > 0, got {z_com}")
+    return math.sqrt(g / z_com)
+
+
+def icp(com_xy: np.ndarray, comd_xy: np.ndarray, w0: float) -> np.ndarray:
+    """ICP, eq. (2)/(6): :math:`\\xi = x + \\dot x / \\omega_0` [m]."""
+    return np.asarray(com_xy) + np.asarray(comd_xy) / w0
+
+
+def icp_extrapolate(icp_t0: np.ndarray, cop: np.ndarray, w0: float, t: float) -> np.ndarray:
+    """ICP after time t under a constant COP, eq. (7) (closed form of eq. 5) [m].
+
+    .. math:: \\xi(t_0 + t) = (\\xi(t_0) - p)\\, e^{\\omega_0 t} + p
+    """
+    cop = np.asarray(cop)
+    return (np.asarray(icp_t0) - cop) * math.exp(w0 * t) + cop
+
+
+def cop_for_icp_rate(
+    icp_xy: np.ndarray, icp_desired: np.ndarray, w0: float, k_icp: float
+) -> np.ndarray:
+    """COP that makes the ICP follow :math:`\\dot\\xi = K(\\xi^d - \\xi)` (eq. 8), eq. (10) [m].
+
+    .. math:: p = \\xi - \\frac{K_{ICP}}{\\omega_0}(\\xi^d - \\xi)
+
+    Not yet projected onto the support polygon (the caller does that).
+    """
+    if k_icp <= 0.0:
+        raise ValueError(f"K_ICP must be > 0 (eq. 10), got {k_icp}")
+    icp_xy = np.asarray(icp_xy)
+    return icp_xy - (k_icp / w0) * (np.asarray(icp_desired) - icp_xy)
+
+
+def com_acceleration(com_xy: np.ndarray, cop: np.ndarray, w0: float) -> np.ndarray:
+    """Horizontal COM acceleration the COP creates, eq. (3)/(11): :math:`\\omega_0^2 (x - p)` [m/s²]."""
+    return w0 * w0 * (np.asarray(com_xy) - np.asarray(cop))
+
+
+def correction_force(
+    mass: float, com_xy: np.ndarray, cop: np.ndarray, z_com: float, g: float = GRAVITY
+) -> np.ndarray:
+    """Horizontal correction force at the COM, eq. (13) [N], shape (2,).
+
+    .. math:: F_{corr} = m\\ddot x = \\frac{m g}{z_{COM}} (x - p)
+    """
+    return (mass * g / z_com) * (np.asarray(com_xy) - np.asarray(cop))

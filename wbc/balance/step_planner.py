@@ -1,0 +1,111 @@
+"""Step planning of §3.1, case 3: extrapolate the ICP with eq. (7) and place the step.
+
+When the ICP leaves the SP for the first time (time :math:`t_0`), with the COP held at
+:math:`p_0`, the ICP at the minimal step time :math:`t_s` would be
+
+.. math:: \\xi(t_s) = (\\xi(t_0) - p_0)\\, e^{\\omega_0 t_s} + p_0    \\quad (7)
+
+and the step is placed so that :math:`\\xi(t_s)` is the centre of the next double-support polygon.
+For two identical, equally oriented soles that polygon is centrally symmetric about the midpoint
+of the sole centres, so the ideal swing-foot centre is :math:`X_{step} = 2\\,\\xi(t_s) - X_{support}`.
+
+Choices the paper leaves open, made here:
+
+* the support leg is the one nearer the ICP at :math:`t_0` (the paper's push 3: left support);
+* :math:`p_0` is the desired COP of the tick before :math:`t_0` (on the SP boundary by then);
+* the ideal step is clipped to a reachable, collision-free box in the support foot's ground frame:
+  forward offset in ``[-max_backward, max_forward]`` and lateral separation, on the swing foot's
+  side, in ``[min_width, max_width]``. The swing foot keeps its yaw.
+* :math:`t_0`, :math:`p_0` and the step stay fixed until touchdown (§3.1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from wbc.balance.lip import icp_extrapolate
+
+__all__ = ["StepLimits", "StepPlan", "plan_step"]
+
+
+@dataclass(frozen=True)
+class StepLimits:
+    """Reachable step box, support-foot ground frame [m]."""
+
+    max_forward: float = 0.45
+    max_backward: float = 0.25
+    min_width: float = 0.16
+    max_width: float = 0.40
+
+
+@dataclass(frozen=True)
+class StepPlan:
+    """A planned step, held from :math:`t_0` until touchdown.
+
+    Attributes:
+        t0: time the ICP left the SP [s].
+        support: index of the support foot (0 left, 1 right).
+        swing: index of the swing foot.
+        icp_t0: ICP at t0 [m] (2,).
+        cop_t0: COP held for the extrapolation [m] (2,).
+        icp_target: :math:`\\xi(t_s)`, the desired ICP during the step [m] (2,).
+        step_ideal: :math:`2\\xi(t_s) - X_{support}` [m] (2,).
+        step_location: the clipped, reachable swing-foot centre [m] (2,).
+    """
+
+    t0: float
+    support: int
+    swing: int
+    icp_t0: np.ndarray
+    cop_t0: np.ndarray
+    icp_target: np.ndarray
+    step_ideal: np.ndarray
+    step_location: np.ndarray
+
+
+def plan_step(
+    t0: float,
+    icp_t0: np.ndarray,
+    cop_t0: np.ndarray,
+    w0: float,
+    t_s: float,
+    feet_xy: np.ndarray,
+    support_yaw: float,
+    limits: StepLimits,
+) -> StepPlan:
+    """Plan the step (see module docstring).
+
+    Args:
+        t0: current time [s].
+        icp_t0: ICP (2,) [m].
+        cop_t0: COP held constant (2,) [m].
+        w0: LIP frequency [1/s].
+        t_s: minimal step time [s].
+        feet_xy: foot centres (2, 2) [m], index 0 left.
+        support_yaw: yaw of the support foot [rad].
+        limits: reachable box.
+    """
+    distances = np.linalg.norm(feet_xy - icp_t0, axis=1)
+    support = int(np.argmin(distances))
+    swing = 1 - support
+    target = icp_extrapolate(icp_t0, cop_t0, w0, t_s)
+    ideal = 2.0 * target - feet_xy[support]
+    c, s = np.cos(support_yaw), np.sin(support_yaw)
+    R = np.array([[c, -s], [s, c]])
+    local = R.T @ (ideal - feet_xy[support])
+    side = 1.0 if swing == 0 else -1.0  # the left foot stands at +y of the right one
+    local[0] = np.clip(local[0], -limits.max_backward, limits.max_forward)
+    local[1] = side * np.clip(side * local[1], limits.min_width, limits.max_width)
+    location = feet_xy[support] + R @ local
+    return StepPlan(
+        t0=t0,
+        support=support,
+        swing=swing,
+        icp_t0=np.array(icp_t0, float),
+        cop_t0=np.array(cop_t0, float),
+        icp_target=target,
+        step_ideal=ideal,
+        step_location=location,
+    )

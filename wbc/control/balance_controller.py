@@ -1,0 +1,92 @@
+"""BalanceController: one control tick from the plant state to joint torques (DESIGN.md §2).
+
+``RobotModel.update`` (one Pinocchio pass) → ``BalanceLayer.update`` (the paper) →
+``SteppingLogic.update`` (phases of a step) → α adjusted to the phase → ``Strategy.compute``.
+The last tick's records stay available (``last_balance``, ``last_contacts``, ``last_result``)
+for the recorder.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from wbc.balance.layer import BalanceLayer, BalanceOutput, BalanceParams, FeetState
+from wbc.balance.support import sole_corners
+from wbc.control.stepping import ContactPlan, Phase, SteppingLogic, SteppingParams
+from wbc.distribution.strategy import Strategy, StrategyResult
+from wbc.model.robot_model import RobotModel
+from wbc.plant.mujoco_plant import PlantState
+
+__all__ = ["BalanceController"]
+
+
+class BalanceController:
+    """ICP balance control with a selectable distribution strategy.
+
+    Args:
+        model: the controller's robot model.
+        strategy: distribution strategy.
+        balance: ICP-layer parameters.
+        stepping: stepping parameters.
+    """
+
+    def __init__(
+        self,
+        model: RobotModel,
+        strategy: Strategy,
+        balance: BalanceParams | None = None,
+        stepping: SteppingParams | None = None,
+    ) -> None:
+        self.model = model
+        self.strategy = strategy
+        self.layer = BalanceLayer(model.mass, balance)
+        self.stepping = SteppingLogic(model.mass * self.layer.params.g, stepping)
+        self.half_size = model.robot.sole_half_size()
+        self._stance: tuple[bool, bool] = (True, True)
+        self.last_balance: BalanceOutput | None = None
+        self.last_contacts: ContactPlan | None = None
+        self.last_result: StrategyResult | None = None
+
+    def reset(self) -> None:
+        """Forget plans and phases (a new run)."""
+        self.layer.reset()
+        self.stepping.reset()
+        self._stance = (True, True)
+
+    def feet_state(self) -> FeetState:
+        """Feet from the model's kinematics, with the current stance flags."""
+        placements = self.model.sole_placements_world
+        centers = np.array([p.translation[:2] for p in placements])
+        corners = tuple(sole_corners(p.translation, p.rotation, self.half_size) for p in placements)
+        yaw = np.array([np.arctan2(p.rotation[1, 0], p.rotation[0, 0]) for p in placements])
+        return FeetState(centers, corners, yaw, self._stance)  # type: ignore[arg-type]
+
+    def compute(self, state: PlantState) -> np.ndarray:
+        """Joint torques (nj,) [N m] for the plant state."""
+        model = self.model
+        model.update(state.q, state.v)
+        feet = self.feet_state()
+        balance = self.layer.update(
+            state.t, model.com, model.vcom, feet, model.base_rotation, model.base_omega_world
+        )
+        sole_positions = np.array([p.translation for p in model.sole_placements_world])
+        contacts = self.stepping.update(
+            state.t, self.layer.plan, state.contacts.normal_force, sole_positions, feet.yaw
+        )
+        if contacts.touchdown:
+            self.layer.finish_step()
+        self._stance = contacts.stance
+        alpha = balance.alpha.copy()
+        if contacts.support is not None:
+            s = contacts.support
+            if contacts.phase is Phase.WEIGHT_SHIFT:
+                alpha[s] = max(alpha[s], contacts.alpha_min_support)
+            else:
+                alpha[s] = 1.0
+            alpha[1 - s] = 1.0 - alpha[s]
+            balance = replace(balance, alpha=alpha)
+        result = self.strategy.compute(model, balance, contacts)
+        self.last_balance, self.last_contacts, self.last_result = balance, contacts, result
+        return result.tau

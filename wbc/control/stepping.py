@@ -1,0 +1,214 @@
+"""Stepping logic: the machine takes the step the paper's operator would take (§5, issue 3).
+
+Phases, with transitions on time and on the measured contact forces:
+
+``double_support`` —(the layer plans a step)→ ``weight_shift`` — α is ramped to the support leg
+until the swing foot's measured load falls under ``unload_force`` (or ``shift_time`` passes) →
+``swing`` — the swing sole follows a :class:`SwingTrajectory` to the planned location; once
+past ``early_touchdown`` of the swing, a measured load above ``touchdown_force`` lands it →
+``landing`` — the sole is pressed down slowly until that load is measured (or ``landing_time``
+passes) → ``double_support`` on the new feet, and the layer releases its plan.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from enum import Enum
+
+import numpy as np
+
+from wbc.balance.step_planner import StepPlan
+from wbc.balance.swing import SwingTrajectory
+from wbc.exceptions import WbcError
+
+__all__ = ["Phase", "SteppingParams", "SwingTarget", "ContactPlan", "SteppingLogic"]
+
+
+class Phase(str, Enum):
+    """Stepping phase (logged by name)."""
+
+    DOUBLE_SUPPORT = "double_support"
+    WEIGHT_SHIFT = "weight_shift"
+    SWING = "swing"
+    LANDING = "landing"
+
+
+@dataclass(frozen=True)
+class SteppingParams:
+    """Stepping parameters.
+
+    Attributes:
+        shift_time: longest weight transfer before lift-off [s].
+        unload_fraction: lift off when the swing foot carries less than this fraction of the weight.
+        swing_duration: swing time [s].
+        swing_height: apex height of the sole [m].
+        early_touchdown: fraction of the swing after which a measured load ends it.
+        touchdown_fraction: load (fraction of the weight) that counts as touchdown.
+        touchdown_height: ... and only with the sole origin this close to the ground [m].
+        landing_time: longest landing phase [s].
+        landing_speed: downward sole speed while landing [m/s].
+    """
+
+    shift_time: float = 0.12
+    unload_fraction: float = 0.05
+    swing_duration: float = 0.35
+    swing_height: float = 0.05
+    early_touchdown: float = 0.7
+    touchdown_fraction: float = 0.1
+    touchdown_height: float = 0.01
+    landing_time: float = 0.3
+    landing_speed: float = 0.2
+
+
+@dataclass(frozen=True)
+class SwingTarget:
+    """Desired motion of the swing sole origin (world) [m, m/s, m/s²], sole kept flat."""
+
+    foot: int
+    position: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    yaw: float
+
+
+@dataclass(frozen=True)
+class ContactPlan:
+    """What the strategy must do with each foot this tick.
+
+    Attributes:
+        phase: stepping phase.
+        stance: feet that support the robot.
+        alpha_min_support: lower bound on the support leg's α (weight shift), or 0.
+        support: the support foot during a step, or None.
+        swing: the swing target, or None.
+        touchdown: True on the tick a step has just landed.
+        anchors: where each stance sole should stay: its position at the last touchdown (2, 3) [m].
+    """
+
+    phase: Phase
+    stance: tuple[bool, bool]
+    alpha_min_support: float
+    support: int | None
+    swing: SwingTarget | None
+    touchdown: bool = False
+    anchors: np.ndarray | None = None
+
+
+class SteppingLogic:
+    """Phase machine of a step (see module docstring).
+
+    Args:
+        weight: robot weight m g [N].
+        params: stepping parameters.
+    """
+
+    def __init__(self, weight: float, params: SteppingParams | None = None) -> None:
+        self.weight = weight
+        self.params = params or SteppingParams()
+        self.phase = Phase.DOUBLE_SUPPORT
+        self._t_phase = 0.0
+        self._trajectory: SwingTrajectory | None = None
+        self._landing_start: np.ndarray | None = None
+        self.steps_taken = 0
+        self.anchors: np.ndarray | None = None
+
+    def reset(self) -> None:
+        """Back to double support."""
+        self.phase = Phase.DOUBLE_SUPPORT
+        self._trajectory = None
+        self.steps_taken = 0
+        self.anchors = None
+
+    def update(
+        self,
+        t: float,
+        plan: StepPlan | None,
+        normal_force: np.ndarray,
+        sole_positions: np.ndarray,
+        sole_yaws: np.ndarray,
+    ) -> ContactPlan:
+        """Advance the phase machine and say what each foot does.
+
+        Args:
+            t: time [s].
+            plan: the layer's step plan (None when no step is planned).
+            normal_force: measured per-foot normal force (2,) [N].
+            sole_positions: sole origins from the model (2, 3) [m].
+            sole_yaws: sole yaws (2,) [rad].
+        """
+        if self.anchors is None:
+            self.anchors = np.array(sole_positions, dtype=float)
+        contacts = self._advance(t, plan, normal_force, sole_positions, sole_yaws)
+        if contacts.touchdown and plan is not None:
+            self.anchors[plan.swing] = sole_positions[plan.swing]
+        return replace(contacts, anchors=self.anchors.copy())
+
+    def _advance(
+        self,
+        t: float,
+        plan: StepPlan | None,
+        normal_force: np.ndarray,
+        sole_positions: np.ndarray,
+        sole_yaws: np.ndarray,
+    ) -> ContactPlan:
+        p = self.params
+        if self.phase is Phase.DOUBLE_SUPPORT:
+            if plan is None:
+                return ContactPlan(Phase.DOUBLE_SUPPORT, (True, True), 0.0, None, None)
+            self._enter(Phase.WEIGHT_SHIFT, t)
+        if plan is None:
+            raise WbcError("stepping: a step is in progress but the layer has no step plan")
+        support, swing = plan.support, plan.swing
+        stance_single = (support == 0, support == 1)
+
+        if self.phase is Phase.WEIGHT_SHIFT:
+            ramp = min(1.0, (t - self._t_phase) / p.shift_time)
+            unloaded = normal_force[swing] < p.unload_fraction * self.weight
+            if unloaded or ramp >= 1.0:
+                end = np.array([plan.step_location[0], plan.step_location[1], 0.0])
+                self._trajectory = SwingTrajectory(
+                    sole_positions[swing].copy(), end, t, p.swing_duration, p.swing_height
+                )
+                self._enter(Phase.SWING, t)
+            else:
+                return ContactPlan(
+                    Phase.WEIGHT_SHIFT, (True, True), 0.5 + 0.5 * ramp, support, None
+                )
+
+        traj = self._trajectory
+        if traj is None:
+            raise WbcError("stepping: swing phase without a trajectory")
+        low = sole_positions[swing][2] < p.touchdown_height
+        loaded = low and normal_force[swing] > p.touchdown_fraction * self.weight
+        if self.phase is Phase.SWING:
+            s = traj.phase(t)
+            if (s >= p.early_touchdown and loaded) or s >= 1.0:
+                if loaded:
+                    return self._touchdown(t, support)
+                self._enter(Phase.LANDING, t)
+                self._landing_start = traj.end.copy()
+            else:
+                pos, vel, acc = traj.sample(t)
+                target = SwingTarget(swing, pos, vel, acc, float(sole_yaws[swing]))
+                return ContactPlan(Phase.SWING, stance_single, 1.0, support, target)
+
+        # LANDING: press the sole down slowly until the ground carries it.
+        if loaded or t - self._t_phase >= p.landing_time:
+            return self._touchdown(t, support)
+        if self._landing_start is None:
+            raise WbcError("stepping: landing phase without a landing point")
+        depth = p.landing_speed * (t - self._t_phase)
+        pos = self._landing_start - np.array([0.0, 0.0, depth])
+        vel = np.array([0.0, 0.0, -p.landing_speed])
+        target = SwingTarget(swing, pos, vel, np.zeros(3), float(sole_yaws[swing]))
+        return ContactPlan(Phase.LANDING, stance_single, 1.0, support, target)
+
+    def _enter(self, phase: Phase, t: float) -> None:
+        self.phase = phase
+        self._t_phase = t
+
+    def _touchdown(self, t: float, support: int) -> ContactPlan:
+        self._enter(Phase.DOUBLE_SUPPORT, t)
+        self._trajectory = None
+        self.steps_taken += 1
+        return ContactPlan(Phase.DOUBLE_SUPPORT, (True, True), 0.0, None, None, touchdown=True)

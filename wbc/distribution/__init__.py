@@ -1,0 +1,1 @@
+"""Distribution strategies: from the ICP layer's wrench to joint torques."""

@@ -103,7 +103,9 @@ def test_run_writes_log_pandas_reads(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert "standing" in stdout
     log = pd.read_csv(out / "log.csv")
     assert len(log) == 300
-    assert log["t"].iloc[-1] == pytest.approx(0.3)
+    # One row per tick, stamped with the state time at the tick's start.
+    assert log["t"].iloc[0] == pytest.approx(0.0)
+    assert log["t"].iloc[-1] == pytest.approx(0.299)
     for column in ("com_x", "cop_meas_x", "fz_left", "tau_left_knee", "tau_applied_right_knee"):
         assert column in log.columns
     # Weight carried by the feet: mean total normal force = m g within 1 %.

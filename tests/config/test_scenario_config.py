@@ -298,7 +298,7 @@ def test_unknown_controller_type_lists_types(tmp_path: Path) -> None:
     path = write(tmp_path, VALID.replace("type: joint_pd", "type: mpc"))
     assert load_error(path) == (
         f"{path}:{line_of(path, 'type: mpc')}: controller.type: 'mpc' is not a valid type; "
-        "allowed: joint_pd"
+        "allowed: joint_pd, balance"
     )
 
 

@@ -2,10 +2,13 @@
 
 Index 0 is the left foot, 1 the right. :math:`X_0, X_1` are the foot-polygon centres.
 
-* geometric ratio (16): :math:`\\alpha_i = \\lVert X_{GCOM} - X_{1-i}\\rVert / \\lVert X_0 - X_1\\rVert`
-* proximity (17): :math:`\\beta_i = \\lVert X^{(p)}_{ICP} - X_{1-i}\\rVert / \\lVert X_0 - X_1\\rVert`,
+* geometric ratio (16):
+  :math:`\\alpha_i = \\lVert X_{GCOM} - X_{1-i}\\rVert / \\lVert X_0 - X_1\\rVert`
+* proximity (17):
+  :math:`\\beta_i = \\lVert X^{(p)}_{ICP} - X_{1-i}\\rVert / \\lVert X_0 - X_1\\rVert`,
   with :math:`X^{(p)}_{ICP}` the ICP projected onto the feet axis;
-* boundary ratio (18): :math:`\\gamma = \\lVert X^{(p)} - X_{ICP}\\rVert / \\lVert X^{(p)} - X_{bound}\\rVert`.
+* boundary ratio (18):
+  :math:`\\gamma = \\lVert X^{(p)} - X_{ICP}\\rVert / \\lVert X^{(p)} - X_{bound}\\rVert`.
   We take :math:`X_{bound}` where the ray from :math:`X^{(p)}` through the ICP leaves the SP, so
   that γ = 0 on the axis, grows monotonically along the ray and is exactly 1 on the SP boundary;
 * stabilisation (§4.2), for the ICP nearer the left foot
@@ -35,7 +38,7 @@ import numpy as np
 from wbc.balance.polygon import ConvexPolygon
 from wbc.balance.support import project_on_feet_axis
 
-__all__ = ["geometric_alpha", "beta", "gamma", "alpha_from_beta_gamma", "ray_exit_point"]
+__all__ = ["alpha_from_beta_gamma", "beta", "gamma", "geometric_alpha", "ray_exit_point"]
 
 _BETA_CLIP = 1e-9
 
@@ -86,7 +89,10 @@ def ray_exit_point(
 
 
 def gamma(icp_xy: np.ndarray, foot0: np.ndarray, foot1: np.ndarray, sp: ConvexPolygon) -> float:
-    """Eq. (18): how far the ICP is from the feet axis toward the SP boundary (0 on the axis, 1 on the boundary)."""
+    """Eq. (18): how far the ICP is from the feet axis toward the SP boundary.
+
+    0 on the axis, 1 on the boundary.
+    """
     p = project_on_feet_axis(icp_xy, foot0, foot1)
     bound = ray_exit_point(sp, p, icp_xy)
     if bound is None:
@@ -107,7 +113,8 @@ def alpha_from_beta_gamma(
 ) -> np.ndarray:
     """§4.2: α = (α0, α1) from β0, γ and λ < 0.
 
-    The ICP is nearer the left foot exactly when β0 > 0.5 (β0 is the projection's proximity to
+    The ICP is nearer the left foot (or as near) exactly when β0 ≥ 0.5 (β0 is the projection's
+    proximity to
     the left foot, and distances to the feet compare as their projections on the axis do).
 
     Args:
@@ -120,7 +127,7 @@ def alpha_from_beta_gamma(
         raise ValueError(f"lambda must be < 0 (convergence of α to 1), got {lam}")
     b0 = min(1.0 - _BETA_CLIP, max(_BETA_CLIP, beta0))
     if blend <= 0.0 or abs(b0 - 0.5) >= blend / 2:
-        a0 = _branch(b0, gamma_value, b0 > 0.5, lam)
+        a0 = _branch(b0, gamma_value, b0 >= 0.5, lam)
     else:
         u = (b0 - 0.5) / blend + 0.5  # 0 .. 1 across the band
         w = u * u * (3.0 - 2.0 * u)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from enum import Enum
+from enum import StrEnum
 
 import numpy as np
 
@@ -11,7 +11,7 @@ from wbc.balance.polygon import ConvexPolygon
 __all__ = ["BalanceCase", "classify"]
 
 
-class BalanceCase(str, Enum):
+class BalanceCase(StrEnum):
     """Balance case, written by name in logs.
 
     * ``inside_sz``: stable, no correction (:math:`\\xi^d = \\xi`);

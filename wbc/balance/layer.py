@@ -22,7 +22,7 @@ from wbc.balance.step_planner import StepLimits, StepPlan, plan_step
 from wbc.balance.support import stability_zone, support_polygon
 from wbc.balance.wrench import actuator_wrench, correction_wrench, limit_to_support
 
-__all__ = ["BalanceParams", "FeetState", "BalanceOutput", "BalanceLayer"]
+__all__ = ["BalanceLayer", "BalanceOutput", "BalanceParams", "FeetState"]
 
 
 @dataclass(frozen=True)
@@ -39,6 +39,9 @@ class BalanceParams:
         step_limits: reachable step box.
         cop_margin: the desired COP is projected onto the SP shrunk by this margin [m], so that
             no foot is asked to press on its very edge (where it starts to tip).
+        trunk_priority: when the trunk moment and the correction force together ask for a COP
+            outside the SP, keep the moment and reduce the force (True), or keep the force and
+            let the moment be cut by the support (False).
         kz, dz: COM height PD of :math:`W_{dyn}` [1/s², 1/s].
         k_rot, d_rot: trunk orientation PD of :math:`W_{dyn}` [N m/rad, N m s/rad].
         g: gravity [m/s²].
@@ -52,6 +55,7 @@ class BalanceParams:
     alpha_blend: float = 0.1
     step_limits: StepLimits = field(default_factory=StepLimits)
     cop_margin: float = 0.01
+    trunk_priority: bool = True
     kz: float = 100.0
     dz: float = 20.0
     k_rot: float = 800.0
@@ -131,13 +135,11 @@ class BalanceLayer:
         self.params = params or BalanceParams()
         self.plan: StepPlan | None = None
         self.z_ref: float | None = None
-        self._last_cop_d: np.ndarray | None = None
 
     def reset(self, z_ref: float | None = None) -> None:
         """Forget the step plan; hold ``z_ref`` (or the next COM height seen)."""
         self.plan = None
         self.z_ref = z_ref
-        self._last_cop_d = None
 
     def finish_step(self) -> None:
         """Touchdown: release :math:`t_0` and the step location (end of §3.1's hold)."""
@@ -163,9 +165,15 @@ class BalanceLayer:
         case = classify(xi, sp, sz)
         double = all(feet.stance)
 
+        soles_inner = tuple(ConvexPolygon.hull(c).shrunk(p.cop_margin) for c in feet.corners_xy)
+        sp_inner = ConvexPolygon.hull(
+            np.vstack([s.vertices for s, on in zip(soles_inner, feet.stance, strict=True) if on])
+        )
         if self.plan is None and case is BalanceCase.OUTSIDE_SP and double:
-            cop0 = self._last_cop_d if self._last_cop_d is not None else sp.project(xi)
             support = int(np.argmin(np.linalg.norm(feet.centers_xy - xi, axis=1)))
+            # The COP eq. (7) holds during the step: the support sole's point nearest the ICP,
+            # the least divergence a single support allows.
+            cop0 = soles_inner[support].project(xi)
             self.plan = plan_step(
                 t, xi, cop0, w0, p.t_s, feet.centers_xy, float(feet.yaw[support]), p.step_limits
             )
@@ -177,15 +185,13 @@ class BalanceLayer:
             icp_d = xi.copy()
 
         cop_raw = cop_for_icp_rate(xi, icp_d, w0, p.k_icp)
-        soles_inner = tuple(
-            ConvexPolygon.hull(c).shrunk(p.cop_margin)
-            for c, on in zip(feet.corners_xy, feet.stance, strict=True)
-        )
-        sp_inner = ConvexPolygon.hull(
-            np.vstack([s.vertices for s, on in zip(soles_inner, feet.stance, strict=True) if on])
-        )
+        if self.plan is not None:
+            # During a step the COP stays where eq. (7) assumed it, so that the ICP follows eq. (7)
+            # and reaches ICP(t_s) when the foot lands. (Eq. 10 with K_ICP = 100 would pin the COP
+            # at the support sole's far edge: the ICP then reached ICP(t_s) early and was 0.23 m
+            # past the planned polygon centre at touchdown.)
+            cop_raw = self.plan.cop_t0
         cop_d = sp_inner.project(cop_raw)
-        self._last_cop_d = cop_d
         f_corr = correction_force(self.mass, com[:2], cop_d, float(com[2]), p.g)
         w_corr = correction_wrench(f_corr)
         w_act = actuator_wrench(
@@ -202,7 +208,8 @@ class BalanceLayer:
             p.d_rot,
             p.g,
         )
-        w_act = limit_to_support(w_act, com, sp_inner)
+        if p.trunk_priority:
+            w_act = limit_to_support(w_act, com, sp_inner)
 
         f0, f1 = feet.centers_xy
         b = beta(xi, f0, f1)

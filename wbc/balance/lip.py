@@ -20,12 +20,12 @@ import numpy as np
 
 __all__ = [
     "GRAVITY",
-    "omega0",
+    "com_acceleration",
+    "cop_for_icp_rate",
+    "correction_force",
     "icp",
     "icp_extrapolate",
-    "cop_for_icp_rate",
-    "com_acceleration",
-    "correction_force",
+    "omega0",
 ]
 
 #: Gravitational acceleration [m/s²] (magnitude).
@@ -74,7 +74,10 @@ def cop_for_icp_rate(
 
 
 def com_acceleration(com_xy: np.ndarray, cop: np.ndarray, w0: float) -> np.ndarray:
-    """Horizontal COM acceleration the COP creates, eq. (3)/(11): :math:`\\omega_0^2 (x - p)` [m/s²]."""
+    """Horizontal COM acceleration the COP creates, eq. (3)/(11) [m/s²].
+
+    .. math:: \\ddot x = \\omega_0^2 (x - p)
+    """
     return w0 * w0 * (np.asarray(com_xy) - np.asarray(cop))
 
 
@@ -85,4 +88,6 @@ def correction_force(
 
     .. math:: F_{corr} = m\\ddot x = \\frac{m g}{z_{COM}} (x - p)
     """
+    if z_com <= 0.0:
+        raise ValueError(f"COM height must be > 0, got {z_com}")
     return (mass * g / z_com) * (np.asarray(com_xy) - np.asarray(cop))

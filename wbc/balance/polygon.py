@@ -21,7 +21,9 @@ _EPS = 1e-12
 def project_onto_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Closest point of segment [a, b] to p.
 
-    .. math:: \\mathrm{proj}(p) = a + \\mathrm{clip}\\left(\\frac{(p-a)\\cdot(b-a)}{|b-a|^2}, 0, 1\\right)(b-a)
+    .. math::
+       \\mathrm{proj}(p) = a + s\\,(b - a), \\qquad
+       s = \\mathrm{clip}\\left(\\frac{(p-a)\\cdot(b-a)}{|b-a|^2}, 0, 1\\right)
     """
     ab = b - a
     denom = float(ab @ ab)
@@ -142,33 +144,33 @@ class ConvexPolygon:
         return self.boundary_point(p)
 
     def shrunk(self, margin: float) -> ConvexPolygon:
-        """The polygon with every edge moved inward by ``margin`` [m] (its inner parallel set).
+        """The inner parallel polygon: points at least ``margin`` [m] inside every edge.
 
-        Each vertex becomes the intersection of its two neighbouring edges' offset lines; an edge
-        whose offset vanishes (margin too large for the polygon) collapses to the centroid.
+        It is the intersection of the half-planes :math:`n_i \\cdot x \\ge n_i \\cdot v_i + m`
+        (inward normals :math:`n_i`). Its vertices are found among the pairwise intersections of
+        the offset edge lines that satisfy every half-plane (exact, and cheap for the few edges of
+        a support polygon). Edges that vanish under the offset drop out; when nothing is left the
+        result is the centroid.
         """
         if margin <= 0.0 or self.is_degenerate:
             return self
         v = self.vertices
         n = len(v)
-        normals = []
+        e = np.roll(v, -1, axis=0) - v
+        normals = np.column_stack([-e[:, 1], e[:, 0]]) / np.linalg.norm(e, axis=1)[:, None]
+        offsets = np.einsum("ij,ij->i", normals, v) + margin
+        points = []
         for i in range(n):
-            e = v[(i + 1) % n] - v[i]
-            normals.append(np.array([-e[1], e[0]]) / np.linalg.norm(e))  # inward (CCW polygon)
-        out = []
-        for i in range(n):
-            n_prev, n_next = normals[i - 1], normals[i]
-            # Lines n·x = n·v + margin through the two edges meeting at v[i].
-            A = np.array([n_prev, n_next])
-            b = np.array([n_prev @ v[i] + margin, n_next @ v[i] + margin])
-            out.append(np.linalg.solve(A, b))
-        shrunk = ConvexPolygon.hull(np.array(out))
-        # Too large a margin turns the offset polygon inside out: fall back to the centroid.
-        if shrunk.is_degenerate or not all(self.contains(p) for p in shrunk.vertices):
+            for j in range(i + 1, n):
+                A = np.array([normals[i], normals[j]])
+                if abs(np.linalg.det(A)) < 1e-12:
+                    continue
+                x = np.linalg.solve(A, np.array([offsets[i], offsets[j]]))
+                if np.all(normals @ x >= offsets - 1e-12):
+                    points.append(x)
+        if not points:
             return ConvexPolygon(self.centroid.reshape(1, 2))
-        if shrunk.area > self.area:
-            return ConvexPolygon(self.centroid.reshape(1, 2))
-        return shrunk
+        return ConvexPolygon.hull(np.array(points))
 
     def scaled(self, ratio: float) -> ConvexPolygon:
         """The polygon scaled by ``ratio`` about its centroid: :math:`v' = c + r (v - c)`."""

@@ -7,12 +7,14 @@ When the ICP leaves the SP for the first time (time :math:`t_0`), with the COP h
 
 and the step is placed so that :math:`\\xi(t_s)` is the centre of the next double-support polygon.
 For two identical, equally oriented soles that polygon is centrally symmetric about the midpoint
-of the sole centres, so the ideal swing-foot centre is :math:`X_{step} = 2\\,\\xi(t_s) - X_{support}`.
+of the sole centres, so the ideal swing-foot centre is
+:math:`X_{step} = 2\\,\\xi(t_s) - X_{support}`.
 
 Choices the paper leaves open, made here:
 
 * the support leg is the one nearer the ICP at :math:`t_0` (the paper's push 3: left support);
-* :math:`p_0` is the desired COP of the tick before :math:`t_0` (on the SP boundary by then);
+* :math:`p_0` is the point of the support sole (inner, see the layer's ``cop_margin``) nearest
+  the ICP: the COP of least divergence in single support, held during the step;
 * the ideal step is clipped to a reachable, collision-free box in the support foot's ground frame:
   forward offset in ``[-max_backward, max_forward]`` and lateral separation, on the swing foot's
   side, in ``[min_width, max_width]``. The swing foot keeps its yaw.
@@ -53,6 +55,7 @@ class StepPlan:
         icp_target: :math:`\\xi(t_s)`, the desired ICP during the step [m] (2,).
         step_ideal: :math:`2\\xi(t_s) - X_{support}` [m] (2,).
         step_location: the clipped, reachable swing-foot centre [m] (2,).
+        t_touchdown: :math:`t_0 + t_s`, when eq. (7) puts the ICP at ``icp_target`` [s].
     """
 
     t0: float
@@ -63,6 +66,7 @@ class StepPlan:
     icp_target: np.ndarray
     step_ideal: np.ndarray
     step_location: np.ndarray
+    t_touchdown: float
 
 
 def plan_step(
@@ -108,4 +112,5 @@ def plan_step(
         icp_target=target,
         step_ideal=ideal,
         step_location=location,
+        t_touchdown=t0 + t_s,
     )

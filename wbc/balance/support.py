@@ -13,7 +13,7 @@ import numpy as np
 
 from wbc.balance.polygon import ConvexPolygon, project_onto_segment
 
-__all__ = ["sole_corners", "support_polygon", "stability_zone", "project_on_feet_axis"]
+__all__ = ["project_on_feet_axis", "sole_corners", "stability_zone", "support_polygon"]
 
 
 def sole_corners(

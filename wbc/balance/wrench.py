@@ -23,7 +23,7 @@ import pinocchio as pin
 
 from wbc.balance.polygon import ConvexPolygon
 
-__all__ = ["correction_wrench", "actuator_wrench", "limit_to_support"]
+__all__ = ["actuator_wrench", "correction_wrench", "limit_to_support"]
 
 
 def correction_wrench(force_xy: np.ndarray) -> np.ndarray:

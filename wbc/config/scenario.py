@@ -24,11 +24,13 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
+from annotated_types import Ge, Gt, Le, Lt
 from pydantic import (
     BaseModel,
     ConfigDict,
     Discriminator,
     PrivateAttr,
+    Strict,
     Tag,
     ValidationInfo,
     field_validator,
@@ -50,14 +52,18 @@ from wbc.config.yaml_source import ConfigSource, load_yaml_mapping
 
 __all__ = [
     "FALLBACK_ROBOT_NAMES",
+    "BalanceControllerConfig",
     "ControlConfig",
     "ControllerConfig",
     "FallConfig",
+    "IcpLayerConfig",
     "JointPdConfig",
     "LogConfig",
     "PushConfig",
     "Scenario",
     "StanceConfig",
+    "StepLimitsConfig",
+    "SteppingConfig",
     "known_robot_names",
     "load_scenario",
 ]
@@ -155,10 +161,72 @@ class JointPdConfig(_Record):
     gravity_compensation: Bool = True
 
 
+class StepLimitsConfig(_Record):
+    """Reachable step box in the support foot's ground frame [m] (``wbc.balance.step_planner``)."""
+
+    max_forward: PositiveFloat = 0.45
+    max_backward: NonNegativeFloat = 0.25
+    min_width: PositiveFloat = 0.16
+    max_width: PositiveFloat = 0.40
+
+
+class IcpLayerConfig(_Record):
+    """Parameters of the paper's ICP layer (defaults: the paper's values where it gives them).
+
+    Attributes mirror :class:`wbc.balance.layer.BalanceParams`: ``k_icp`` [1/s] (paper 100),
+    ``t_s`` [s] (paper 1), ``sz_ratio`` (paper 0.7, linear), ``alpha_law``, ``lam`` (< 0),
+    ``alpha_blend``, ``cop_margin`` [m], ``trunk_priority``, ``kz`` [1/s²], ``dz`` [1/s],
+    ``k_rot`` [N m/rad], ``d_rot`` [N m s/rad], ``step_limits``.
+    """
+
+    k_icp: PositiveFloat = 100.0
+    t_s: PositiveFloat = 1.0
+    sz_ratio: Annotated[float, Strict(), Gt(0), Le(1)] = 0.7
+    alpha_law: Literal["beta_gamma", "geometric"] = "beta_gamma"
+    lam: Annotated[float, Strict(), Lt(0)] = -5.0
+    alpha_blend: NonNegativeFloat = 0.1
+    cop_margin: NonNegativeFloat = 0.01
+    trunk_priority: Bool = True
+    kz: NonNegativeFloat = 100.0
+    dz: NonNegativeFloat = 20.0
+    k_rot: NonNegativeFloat = 800.0
+    d_rot: NonNegativeFloat = 80.0
+    step_limits: StepLimitsConfig = StepLimitsConfig()
+
+
+class SteppingConfig(_Record):
+    """Stepping phases (see :class:`wbc.control.stepping.SteppingParams`)."""
+
+    shift_time: PositiveFloat = 0.12
+    unload_fraction: Annotated[float, Strict(), Gt(0), Lt(1)] = 0.05
+    swing_duration: PositiveFloat = 0.35
+    swing_height: PositiveFloat = 0.05
+    early_touchdown: Annotated[float, Strict(), Ge(0), Le(1)] = 0.7
+    touchdown_fraction: Annotated[float, Strict(), Gt(0), Lt(1)] = 0.1
+    touchdown_height: PositiveFloat = 0.01
+    landing_time: PositiveFloat = 0.3
+    landing_speed: PositiveFloat = 0.2
+
+
+class BalanceControllerConfig(_Record):
+    """The paper's balance control: ICP layer, a distribution strategy, stepping.
+
+    Attributes:
+        type: ``balance``.
+        strategy: distribution strategy (``alpha_split``: the paper's).
+        icp: ICP-layer parameters.
+        stepping: stepping parameters.
+    """
+
+    type: Literal["balance"] = "balance"
+    strategy: Literal["alpha_split"] = "alpha_split"
+    icp: IcpLayerConfig = IcpLayerConfig()
+    stepping: SteppingConfig = SteppingConfig()
+
+
 ControllerConfig = Annotated[
-    # Add strategies as further members: ``Annotated[JointPdConfig, Tag("joint_pd")] |
-    # Annotated[AlphaSplitConfig, Tag("alpha_split")]``, each with a Literal ``type`` field.
-    Annotated[JointPdConfig, Tag("joint_pd")],
+    # Each member has a Literal ``type`` field and a Tag of the same name.
+    Annotated[JointPdConfig, Tag("joint_pd")] | Annotated[BalanceControllerConfig, Tag("balance")],
     Discriminator(KeyDiscriminator("type", default="joint_pd")),
 ]
 """The controller section, chosen by its ``type`` key (``joint_pd`` when omitted)."""

@@ -13,7 +13,7 @@ passes) → ``double_support`` on the new feet, and the layer releases its plan.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from enum import Enum
+from enum import StrEnum
 
 import numpy as np
 
@@ -21,10 +21,10 @@ from wbc.balance.step_planner import StepPlan
 from wbc.balance.swing import SwingTrajectory
 from wbc.exceptions import WbcError
 
-__all__ = ["Phase", "SteppingParams", "SwingTarget", "ContactPlan", "SteppingLogic"]
+__all__ = ["ContactPlan", "Phase", "SteppingLogic", "SteppingParams", "SwingTarget"]
 
 
-class Phase(str, Enum):
+class Phase(StrEnum):
     """Stepping phase (logged by name)."""
 
     DOUBLE_SUPPORT = "double_support"
@@ -40,7 +40,8 @@ class SteppingParams:
     Attributes:
         shift_time: longest weight transfer before lift-off [s].
         unload_fraction: lift off when the swing foot carries less than this fraction of the weight.
-        swing_duration: swing time [s].
+        swing_duration: shortest swing time [s]; the swing lasts until the plan's touchdown
+            time :math:`t_0 + t_s` when that is later.
         swing_height: apex height of the sole [m].
         early_touchdown: fraction of the swing after which a measured load ends it.
         touchdown_fraction: load (fraction of the weight) that counts as touchdown.
@@ -166,8 +167,10 @@ class SteppingLogic:
             unloaded = normal_force[swing] < p.unload_fraction * self.weight
             if unloaded or ramp >= 1.0:
                 end = np.array([plan.step_location[0], plan.step_location[1], 0.0])
+                # Land when eq. (7) brings the ICP to the planned polygon centre, if time allows.
+                duration = max(p.swing_duration, plan.t_touchdown - t)
                 self._trajectory = SwingTrajectory(
-                    sole_positions[swing].copy(), end, t, p.swing_duration, p.swing_height
+                    sole_positions[swing].copy(), end, t, duration, p.swing_height
                 )
                 self._enter(Phase.SWING, t)
             else:

@@ -14,13 +14,12 @@ COP is reachable, :math:`\\sum_i w_i = W_{act}` exactly. The contact wrench abou
 
 .. math:: w_i = \\begin{bmatrix} f_i \\\\ (p_i - o_i) \\times f_i + \\mu_i e_z \\end{bmatrix}
 
-and the joint torques that produce these contact wrenches while the legs carry themselves are,
-from the joint rows of :math:`M\\dot v + h = S^T\\tau + \\sum_i J_i^T w_i` at :math:`\\dot v = 0`,
-
-.. math:: \\tau = h_j(q, v) - \\sum_{i \\in stance} J_{i,j}^T w_i \\; + \\; \\tau_{swing}
-
-with :math:`J_{i,j}` the joint columns of sole i's ``LOCAL_WORLD_ALIGNED`` Jacobian and
-:math:`\\tau_{swing}` the swing-leg tracking torques (:mod:`wbc.distribution.swing_control`).
+and the joint torques are those that make exactly these contact wrenches act while the stance
+feet stay put and the swing foot follows its trajectory
+(:func:`~wbc.distribution.contact_dynamics.torques_for_contact_wrenches`): the Jacobian mapping
+:math:`-\\sum_i J_{i,j}^T w_i` plus the legs' own gravity, velocity and inertia terms from the
+model. (The quasi-static map :math:`\\tau = h_j - \\sum_i J_{i,j}^T w_i` alone let the support
+foot roll off its edge in single support.)
 A swing leg has :math:`\\alpha = 0`. Torques are not clamped here: the plant's motors clamp them.
 """
 
@@ -32,10 +31,11 @@ import numpy as np
 
 from wbc.balance.layer import BalanceOutput
 from wbc.balance.polygon import ConvexPolygon
+from wbc.control.stepping import ContactPlan, Phase
+from wbc.distribution.contact_dynamics import torques_for_contact_wrenches
 from wbc.distribution.cop_allocation import allocate_cops, cop_of_wrench, realizable_alpha_range
-from wbc.control.stepping import ContactPlan, Phase, SwingTarget
 from wbc.distribution.strategy import StrategyResult
-from wbc.distribution.swing_control import SwingGains, swing_leg_torques
+from wbc.distribution.swing_control import FootGains, foot_acceleration
 from wbc.model.robot_model import RobotModel
 
 __all__ = ["AlphaSplit", "foot_wrenches_from_com_wrench"]
@@ -69,15 +69,15 @@ class AlphaSplit:
     """The paper's α-split strategy.
 
     Attributes:
-        swing_gains: swing-foot tracking gains.
-        hold_gains: stance-foot holding gains (zero effect on a foot that does not move).
+        swing_gains: swing-foot tracking gains (acceleration level).
+        hold_gains: stance-foot drift correction gains (acceleration level).
         realizable_alpha: limit α to the range where eq. (1) can realise the desired COP (the
             per-foot COPs are kept ``cop_margin`` inside the sole edges, see the layer).
     """
 
-    swing_gains: SwingGains = field(default_factory=SwingGains)
-    hold_gains: SwingGains = field(
-        default_factory=lambda: SwingGains(kp=2000.0, kd=60.0, kp_rot=200.0, kd_rot=10.0, mass=0.0)
+    swing_gains: FootGains = field(default_factory=FootGains)
+    hold_gains: FootGains = field(
+        default_factory=lambda: FootGains(kp=100.0, kd=20.0, kp_rot=100.0, kd_rot=20.0)
     )
     realizable_alpha: bool = True
     name: str = "alpha_split"
@@ -100,15 +100,20 @@ class AlphaSplit:
         wrenches = foot_wrenches_from_com_wrench(
             balance.w_act, alpha, model.com, sole_positions, soles
         )
-        joints = model.actuated_v
-        tau = model.h[joints].copy()
+        accelerations = np.zeros((len(contacts.stance), 6))
+        zero = np.zeros(3)
         for i, on in enumerate(contacts.stance):
+            rotation = model.sole_placements_world[i].rotation
+            yaw = float(np.arctan2(rotation[1, 0], rotation[0, 0]))
             if on:
-                tau -= model.J_soles[i][:, joints].T @ wrenches[i]
-                if contacts.anchors is not None:
-                    yaw = float(np.arctan2(*model.sole_placements_world[i].rotation[[1, 0], 0]))
-                    hold = SwingTarget(i, contacts.anchors[i], np.zeros(3), np.zeros(3), yaw)
-                    tau += swing_leg_torques(model, hold, self.hold_gains)
-        if contacts.swing is not None:
-            tau += swing_leg_torques(model, contacts.swing, self.swing_gains)
+                anchor = contacts.anchors[i] if contacts.anchors is not None else sole_positions[i]
+                accelerations[i] = foot_acceleration(
+                    model, i, anchor, zero, zero, yaw, self.hold_gains
+                )
+            elif contacts.swing is not None and contacts.swing.foot == i:
+                sw = contacts.swing
+                accelerations[i] = foot_acceleration(
+                    model, i, sw.position, sw.velocity, sw.acceleration, sw.yaw, self.swing_gains
+                )
+        tau, _ = torques_for_contact_wrenches(model, contacts.stance, wrenches, accelerations)
         return StrategyResult(tau=tau, wrench_feet_world=wrenches, alpha=alpha)

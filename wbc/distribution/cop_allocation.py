@@ -5,10 +5,8 @@ target global COP :math:`p^d`, the per-foot COPs are the solution of
 
 .. math:: \\min_{p_i \\in S_i} \\Big\\lVert \\sum_i \\alpha_i p_i - p^d \\Big\\rVert^2
 
-(:math:`S_i` the sole polygons), found by block-coordinate descent (each block a Euclidean
-projection onto a sole, exact for this convex problem), started from each foot's COP nearest to
-:math:`p^d`. When the target is reachable the global COP equals it exactly; when it is not, it
-is the nearest reachable point.
+(:math:`S_i` the sole polygons), a small QP (:func:`allocate_cops`). When the target is
+reachable the global COP equals it; when it is not, it is the nearest reachable point.
 
 :func:`cop_of_wrench` gives the ground COP of a wrench about the COM:
 
@@ -34,36 +32,66 @@ def cop_of_wrench(wrench_com: np.ndarray, com: np.ndarray) -> np.ndarray:
     return np.array([com[0] - (com[2] * f[0] + m[1]) / fz, com[1] + (m[0] - com[2] * f[1]) / fz])
 
 
+def _halfplanes(polygon: ConvexPolygon) -> tuple[np.ndarray, np.ndarray]:
+    """(G, h) with :math:`G x \\le h` exactly inside a CCW convex polygon."""
+    v = polygon.vertices
+    e = np.roll(v, -1, axis=0) - v
+    inward = np.column_stack([-e[:, 1], e[:, 0]])
+    return -inward, -np.einsum("ij,ij->i", inward, v)
+
+
 def allocate_cops(
     alpha: np.ndarray,
     target: np.ndarray,
     soles: Sequence[ConvexPolygon],
-    iterations: int = 30,
-    tolerance: float = 1e-9,
+    regularization: float = 1e-10,
 ) -> np.ndarray:
-    """Per-foot COPs (n, 2) [m] realising ``target`` as closely as the soles allow."""
+    """Per-foot COPs (n, 2) [m] realising ``target`` as closely as the soles allow.
+
+    Solved as one small QP (quadprog through qpsolvers) in the stacked foot COPs,
+
+    .. math:: \\min \\Big\\lVert \\sum_i \\alpha_i p_i - p^d \\Big\\rVert^2
+              + \\epsilon \\sum_i \\lVert p_i - \\Pi_{S_i}(p^d) \\rVert^2
+              \\quad \\text{s.t. } p_i \\in S_i
+
+    whose small ε term picks, among the equally good allocations, the one with each COP nearest
+    the target. A sole that carries no load keeps its COP at :math:`\\Pi_{S_i}(p^d)`.
+    """
+    import qpsolvers
+
     target = np.asarray(target, float)
-    cops = np.array([sole.project(target) for sole in soles])
-    loaded = [i for i, a in enumerate(alpha) if a > 1e-9]
-    for _ in range(iterations):
-        moved = 0.0
-        for i in loaded:
-            rest = sum(alpha[j] * cops[j] for j in loaded if j != i)
-            new = soles[i].project((target - rest) / alpha[i])
-            moved = max(moved, float(np.linalg.norm(new - cops[i])))
-            cops[i] = new
-        if moved < tolerance:
-            break
+    nearest = np.array([sole.project(target) for sole in soles])
+    loaded = [i for i, a in enumerate(alpha) if a > 1e-9 and not soles[i].is_degenerate]
+    if not loaded:
+        return nearest
+    k = len(loaded)
+    A = np.hstack([alpha[i] * np.eye(2) for i in loaded])  # (2, 2k)
+    P = A.T @ A + regularization * np.eye(2 * k)
+    q = -A.T @ target - regularization * nearest[loaded].reshape(-1)
+    blocks = [_halfplanes(soles[i]) for i in loaded]
+    G = np.zeros((sum(len(g) for g, _ in blocks), 2 * k))
+    row = 0
+    for j, (g, _) in enumerate(blocks):
+        G[row : row + len(g), 2 * j : 2 * j + 2] = g
+        row += len(g)
+    h = np.concatenate([hh for _, hh in blocks])
+    x = qpsolvers.solve_qp(P, q, G, h, solver="quadprog")
+    cops = nearest.copy()
+    if x is None:  # pragma: no cover - the feasible set is never empty
+        return cops
+    for j, i in enumerate(loaded):
+        cops[i] = soles[i].project(x[2 * j : 2 * j + 2])  # exact inside (round-off only)
     return cops
 
 
 def realizable_alpha_range(
     target: np.ndarray, sole0: ConvexPolygon, sole1: ConvexPolygon
 ) -> tuple[float, float] | None:
-    """Interval of α₀ for which eq. (1) can put the global COP at ``target`` with foot COPs in the soles.
+    """Interval of α₀ for which eq. (1) can put the global COP at ``target``, COPs in the soles.
 
-    The set :math:`\\{(x, \\alpha_0) : x \\in \\alpha_0 S_0 + (1-\\alpha_0) S_1\\}` is the convex hull
-    of :math:`S_0 \\times \\{1\\}` and :math:`S_1 \\times \\{0\\}`; its slice at :math:`x = p^d` is an
+    The set :math:`\\{(x, \\alpha_0) : x \\in \\alpha_0 S_0 + (1-\\alpha_0) S_1\\}` is the
+    convex hull of :math:`S_0 \\times \\{1\\}` and :math:`S_1 \\times \\{0\\}`; its slice at
+    :math:`x = p^d` is an
     interval, read off the hull's facet inequalities :math:`n \\cdot (p^d, \\alpha_0) + b \\le 0`.
     Returns None when the target is in neither's reach (outside the support polygon).
     """

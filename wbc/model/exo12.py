@@ -65,12 +65,17 @@ def _build_pinocchio() -> pin.Model:
 
 
 def _standing_posture() -> dict[str, float]:
-    """Knees flexed 0.35 rad, hips and ankles sharing the flexion so the soles stay flat."""
+    """Knees flexed 0.7 rad, hips and ankles sharing the flexion so the soles stay flat.
+
+    The hip-ankle distance is then 0.84 cos(0.35) = 0.789 m, 5 cm short of full extension: the
+    reserve a stance leg needs when the COM moves over it at constant height (with 0.35 rad the
+    reserve was 1.3 cm and the support knee hit its stop while stepping).
+    """
     posture: dict[str, float] = {}
     for side in _SIDES:
-        posture[f"{side}_hip_flexion"] = _HIP_SIGN * 0.175
-        posture[f"{side}_knee"] = _KNEE_SIGN * 0.35
-        posture[f"{side}_ankle_flexion"] = _ANKLE_SIGN * 0.175
+        posture[f"{side}_hip_flexion"] = _HIP_SIGN * 0.35
+        posture[f"{side}_knee"] = _KNEE_SIGN * 0.7
+        posture[f"{side}_ankle_flexion"] = _ANKLE_SIGN * 0.35
     return posture
 
 

@@ -31,6 +31,9 @@ class RobotModel:
         J_com: COM Jacobian (3, nv).
         sole_placements_world: sole frame placements (pin.SE3), foot order.
         J_soles: sole Jacobians, LOCAL_WORLD_ALIGNED, shape (n_feet, 6, nv).
+        sole_drifts: :math:`\\dot J v` of each sole (classical acceleration at
+            :math:`\\dot v = 0`), LOCAL_WORLD_ALIGNED, shape (n_feet, 6).
+        sole_twists: :math:`J v` of each sole (origin velocity, angular velocity), (n_feet, 6).
         base_rotation: base orientation, body to world (3, 3).
         base_omega_world: base angular velocity in world axes (3,) [rad/s].
         leg_v: per foot, the v indices of its leg's joints.
@@ -60,7 +63,12 @@ class RobotModel:
             self.leg_joint_index.append(
                 np.array([int(np.where(self.actuated_v == iv)[0][0]) for iv in idx_v])
             )
+        #: viscous damping of the actuated joints [N m s/rad] (read by Pinocchio from the model)
+        self.joint_damping = np.asarray(self.model.damping)[self.actuated_v].copy()
         self.J_soles = np.zeros((len(SOLE_FRAMES), 6, self.nv))
+        self.sole_drifts = np.zeros((len(SOLE_FRAMES), 6))
+        self.sole_twists = np.zeros((len(SOLE_FRAMES), 6))
+        self._zero_a = np.zeros(self.nv)
         self.q = pin.neutral(self.model)
         self.v = np.zeros(self.nv)
         self.base_rotation = np.eye(3)
@@ -90,6 +98,13 @@ class RobotModel:
         self.base_omega_world = self.base_rotation @ v[3:6]
         for k, fid in enumerate(self.sole_frame_ids):
             self.J_soles[k] = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+        # Drift J̇v of each sole: its classical acceleration at zero joint acceleration.
+        pin.forwardKinematics(model, data, q, v, self._zero_a)
+        for k, fid in enumerate(self.sole_frame_ids):
+            self.sole_drifts[k] = pin.getFrameClassicalAcceleration(
+                model, data, fid, pin.LOCAL_WORLD_ALIGNED
+            ).vector
+            self.sole_twists[k] = self.J_soles[k] @ v
 
     def gravity(self, q: np.ndarray) -> np.ndarray:
         """Generalized gravity :math:`g(q)` (nv,)."""

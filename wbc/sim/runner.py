@@ -7,6 +7,7 @@ of the scenario or at the first detected fall. A :class:`RunSummary` is returned
 
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import dataclass
 from datetime import datetime
@@ -14,19 +15,21 @@ from pathlib import Path
 
 import numpy as np
 
-from wbc.config.scenario import JointPdConfig, Scenario
-from wbc.control.joint_pd import JointPD
+from wbc.config.scenario import Scenario
 from wbc.exceptions import ModelError
 from wbc.model.robot import Robot, load_robot
 from wbc.model.robot_model import RobotModel
 from wbc.model.stance import compute_stance
-from wbc.plant.mujoco_plant import MujocoPlant, PlantState
+from wbc.plant.mujoco_plant import MujocoPlant
 from wbc.plant.push import Push
+from wbc.sim.controllers import _BalanceRun, make_controller
 from wbc.sim.recorder import Recorder
 
 __all__ = ["RunSummary", "build_plant", "default_out_dir", "run_scenario"]
 
 LOG_FILE = "log.csv"
+#: Support polygon of each phase, one JSON line whenever it changes (for Fig. 7 (c)).
+POLYGON_FILE = "support_polygons.jsonl"
 
 
 @dataclass(frozen=True)
@@ -146,33 +149,33 @@ _COLUMNS_STATE = (
 )
 
 
+def _polygon_changed(polygon: np.ndarray, last: np.ndarray | None, tol: float = 5e-3) -> bool:
+    """A new support phase: vertex count changed or a vertex moved by more than ``tol`` [m]."""
+    if last is None or polygon.shape != last.shape:
+        return True
+    # Vertex order may rotate between ticks: match each vertex to its nearest in the other.
+    distances = np.linalg.norm(polygon[:, None, :] - last[None, :, :], axis=2)
+    return bool(distances.min(axis=1).max() > tol)
+
+
 def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
     """Run ``scenario``; write ``log.csv`` into ``out_dir`` (a fresh ``runs/...`` if None)."""
     robot = load_robot(scenario.robot)
     stance = compute_stance(robot, width=scenario.stance.width, stagger=scenario.stance.stagger)
     plant = build_plant(scenario, robot)
     model = RobotModel(robot)
-    config = scenario.controller
-    if not isinstance(config, JointPdConfig):  # pragma: no cover - one controller type today
-        raise ModelError(f"controller type {config.type!r} is not available")
-    controller = JointPD(
-        model,
-        stance.q[model.actuated_v + 1],
-        kp=config.kp,
-        kd=config.kd,
-        gravity_compensation=config.gravity_compensation,
-    )
-
-    def control(state: PlantState) -> np.ndarray:
-        return controller.compute(state.q, state.v)
-
+    controller = make_controller(scenario.controller, model, stance.q[model.actuated_v + 1])
+    control = controller.compute
     state = plant.reset(stance.q, settle_time=scenario.stance.settle_time, hold=control)
+    if isinstance(controller, _BalanceRun):
+        controller.controller.reset()  # the run starts with no plan and double support
     out = out_dir if out_dir is not None else default_out_dir(scenario)
     joints = robot.description.joint_names
     columns = (
         _COLUMNS_STATE
         + tuple(f"tau_{j}" for j in joints)
         + tuple(f"tau_applied_{j}" for j in joints)
+        + controller.extra_columns
     )
     base0 = state.q[:2].copy()
     max_drift = 0.0
@@ -181,17 +184,27 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
     every = scenario.log.every
     wall0 = time.perf_counter()
     tick = 0
-    with Recorder(out / LOG_FILE, columns) as recorder:
+    last_polygon: np.ndarray | None = None
+    with (
+        Recorder(out / LOG_FILE, columns) as recorder,
+        (out / POLYGON_FILE).open("w", buffering=1, encoding="utf-8") as polygons,
+    ):
         for tick in range(1, ticks + 1):
             tau = control(state)  # also updates the model at the state's (q, v)
-            com, vcom = model.com, model.vcom
+            t, base = state.t, state.q[:3].copy()
+            com, vcom, extra = model.com.copy(), model.vcom.copy(), controller.extra_row()
+            polygon = controller.support_polygon()
+            if polygon is not None and _polygon_changed(polygon, last_polygon):
+                polygons.write(json.dumps({"t": t, "sp": polygon.tolist()}) + "\n")
+                last_polygon = polygon
             state = plant.step(tau)
             if (tick - 1) % every == 0:
+                # State at the tick's start; measured contact = the forces during the tick.
                 c = state.contacts
                 recorder.append(
                     (
-                        state.t,
-                        *state.q[:3],
+                        t,
+                        *base,
                         *com,
                         *vcom,
                         *c.cop_world[:2],
@@ -200,6 +213,7 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
                         *c.normal_force,
                         *state.tau_clamped,
                         *state.tau_applied,
+                        *extra,
                     )
                 )
             max_drift = max(max_drift, float(np.linalg.norm(state.q[:2] - base0)))

@@ -1,0 +1,160 @@
+"""The ICP layer (``wbc.balance.layer.BalanceLayer``) on two flat rectangular soles.
+
+Feet at (0, ±0.1), soles 0.2 x 0.1 m: SP = [-0.1, 0.1] x [-0.15, 0.15], SZ its 70 % scaling,
+the inner SP (soles shrunk by the 1 cm COP margin) = [-0.09, 0.09] x [-0.14, 0.14]. All
+projections onto these boxes are clippings computed here; the ICP, eq. (10), eq. (13) and the
+step extrapolation of eq. (7) (numerically integrated) are recomputed independently.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from wbc.balance.cases import BalanceCase
+from wbc.balance.layer import BalanceLayer, BalanceOutput, BalanceParams, FeetState
+from wbc.balance.support import sole_corners
+
+MASS, Z, G = 70.0, 0.9, 9.81
+W0 = math.sqrt(G / Z)
+SP_BOX = np.array([0.1, 0.15])
+SZ_BOX = 0.7 * SP_BOX
+INNER_BOX = np.array([0.09, 0.14])
+
+
+def feet_state(stance: tuple[bool, bool] = (True, True)) -> FeetState:
+    centers = np.array([[0.0, 0.1], [0.0, -0.1]])
+    corners = tuple(
+        sole_corners(np.array([c[0], c[1], 0.0]), np.eye(3), (0.1, 0.05)) for c in centers
+    )
+    return FeetState(centers, corners, np.zeros(2), stance)
+
+
+def clip_box(p: np.ndarray, half: np.ndarray) -> np.ndarray:
+    return np.clip(p, -half, half)
+
+
+def state_for_icp(
+    xi: np.ndarray, com_xy: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    com_xy = np.zeros(2) if com_xy is None else com_xy
+    com = np.array([com_xy[0], com_xy[1], Z])
+    comd = np.array([*(W0 * (xi - com_xy)), 0.0])  # eq. (2) inverted
+    return com, comd
+
+
+def run(
+    layer: BalanceLayer, t: float, xi: np.ndarray, com_xy: np.ndarray | None = None
+) -> BalanceOutput:
+    com_xy = np.zeros(2) if com_xy is None else np.asarray(com_xy, float)
+    com, comd = state_for_icp(np.asarray(xi, float), com_xy)
+    return layer.update(t, com, comd, feet_state(), np.eye(3), np.zeros(3))
+
+
+def check_correction_force(out: BalanceOutput) -> None:
+    f = MASS * G / Z * (out.com[:2] - out.cop_d)  # eq. (13)
+    np.testing.assert_allclose(out.w_corr, [f[0], f[1], 0, 0, 0, 0], atol=1e-10)
+
+
+def test_at_rest_at_centre() -> None:
+    layer = BalanceLayer(MASS)
+    out = run(layer, 0.0, np.zeros(2))
+    assert out.case is BalanceCase.INSIDE_SZ
+    assert out.omega0 == pytest.approx(W0, rel=1e-14)
+    np.testing.assert_allclose(out.icp, 0.0, atol=1e-15)
+    np.testing.assert_allclose(out.icp_d, out.icp, atol=1e-15)
+    np.testing.assert_allclose(out.cop_d, out.icp, atol=1e-15)
+    np.testing.assert_allclose(out.w_corr, 0.0, atol=1e-12)
+    np.testing.assert_allclose(out.alpha, [0.5, 0.5], atol=1e-12)
+    assert out.gamma == pytest.approx(0.0, abs=1e-15)
+    # upright trunk at its reference height: the legs carry the weight only
+    np.testing.assert_allclose(out.w_act, [0, 0, MASS * G, 0, 0, 0], atol=1e-9)
+    assert out.plan is None
+    # the reported polygons are the boxes computed by hand
+    assert out.sp.area == pytest.approx(4 * SP_BOX.prod(), rel=1e-12)
+    assert out.sz.area == pytest.approx(4 * SZ_BOX.prod(), rel=1e-12)
+    assert out.sp_inner.area == pytest.approx(4 * INNER_BOX.prod(), rel=1e-12)
+
+
+def test_moving_inside_sz_no_correction() -> None:
+    layer = BalanceLayer(MASS)
+    com_xy, xi = np.array([0.01, -0.02]), np.array([0.05, 0.07])
+    out = run(layer, 0.0, xi, com_xy)
+    np.testing.assert_allclose(out.icp, xi, atol=1e-14)
+    assert out.case is BalanceCase.INSIDE_SZ
+    np.testing.assert_allclose(out.icp_d, xi, atol=1e-14)
+    np.testing.assert_allclose(out.cop_d, xi, atol=1e-14)
+    # F = m g / z (x - ξ) = -m ω0 ẋ for this COP
+    v = out.comd[:2]
+    np.testing.assert_allclose(out.w_corr[:2], -MASS * W0 * v, atol=1e-10)
+    check_correction_force(out)
+
+
+@pytest.mark.parametrize("k_icp", [1.0, 100.0])
+@pytest.mark.parametrize("xi", [(0.085, 0.02), (0.09, 0.13), (-0.02, -0.14), (-0.075, 0.11)])
+def test_between_sz_and_sp(xi: tuple[float, float], k_icp: float) -> None:
+    layer = BalanceLayer(MASS, BalanceParams(k_icp=k_icp))
+    xi_v = np.array(xi)
+    out = run(layer, 0.0, xi_v, np.array([0.01, 0.0]))
+    assert out.case is BalanceCase.OUTSIDE_SZ
+    icp_d = clip_box(xi_v, SZ_BOX)  # Euclidean projection onto the SZ box
+    np.testing.assert_allclose(out.icp_d, icp_d, atol=1e-12)
+    cop_raw = xi_v - (k_icp / W0) * (icp_d - xi_v)  # eq. (10)
+    np.testing.assert_allclose(out.cop_d_raw, cop_raw, atol=1e-12)
+    np.testing.assert_allclose(out.cop_d, clip_box(cop_raw, INNER_BOX), atol=1e-12)
+    check_correction_force(out)
+    assert out.plan is None
+
+
+def _eq7(xi0: np.ndarray, cop: np.ndarray, t: float) -> np.ndarray:
+    sol = solve_ivp(lambda _t, x: W0 * (x - cop), (0, t), xi0, rtol=1e-12, atol=1e-14)
+    return sol.y[:, -1]
+
+
+def test_outside_sp_plan_created_and_held_until_finish_step() -> None:
+    params = BalanceParams()
+    layer = BalanceLayer(MASS, params)
+    xi0 = np.array([0.2, 0.03])
+    out = run(layer, 1.0, xi0, np.array([0.05, 0.0]))
+    assert out.case is BalanceCase.OUTSIDE_SP
+    plan = out.plan
+    assert plan is not None and plan.t0 == 1.0
+    assert plan.support == 0 and plan.swing == 1  # the ICP is nearer the left foot
+    np.testing.assert_allclose(plan.icp_t0, xi0, atol=1e-14)
+    assert np.all(np.abs(plan.cop_t0) <= SP_BOX + 1e-12)  # a COP the feet can realise
+    np.testing.assert_allclose(plan.icp_target, _eq7(xi0, plan.cop_t0, params.t_s), rtol=1e-9)
+    np.testing.assert_allclose(out.icp_d, plan.icp_target, atol=1e-14)
+    assert np.all(np.abs(out.cop_d) <= INNER_BOX + 1e-12)
+    check_correction_force(out)
+    location = plan.step_location.copy()
+    # the ICP moves (even back inside, or nearer the other foot): the plan is held
+    for t, xi in ((1.01, (0.25, -0.02)), (1.02, (0.0, -0.05)), (1.03, (-0.3, -0.2))):
+        out = run(layer, t, np.array(xi))
+        assert out.plan is not None and out.plan.t0 == 1.0
+        np.testing.assert_array_equal(out.plan.step_location, location)
+        np.testing.assert_array_equal(out.icp_d, plan.icp_target)
+        check_correction_force(out)
+    layer.finish_step()
+    out = run(layer, 1.5, np.array([0.0, 0.01]))
+    assert out.plan is None and out.case is BalanceCase.INSIDE_SZ
+    xi1 = np.array([-0.03, -0.2])
+    out = run(layer, 2.0, xi1)
+    assert out.case is BalanceCase.OUTSIDE_SP
+    assert out.plan is not None and out.plan.t0 == 2.0 and out.plan.support == 1
+    np.testing.assert_allclose(
+        out.plan.icp_target, _eq7(xi1, out.plan.cop_t0, params.t_s), rtol=1e-9
+    )
+
+
+def test_no_step_planned_in_single_support() -> None:
+    layer = BalanceLayer(MASS)
+    com, comd = state_for_icp(np.array([0.0, -0.2]))
+    out = layer.update(0.0, com, comd, feet_state((True, False)), np.eye(3), np.zeros(3))
+    assert out.case is BalanceCase.OUTSIDE_SP  # SP = the left sole [-0.1, 0.1] x [0.05, 0.15]
+    assert out.sp.area == pytest.approx(0.02, rel=1e-12)
+    assert out.plan is None
+    np.testing.assert_array_equal(out.alpha, [1.0, 0.0])
+    assert out.cop_d[1] >= 0.06 - 1e-12  # on the left inner sole

@@ -1,0 +1,132 @@
+"""Controllers a scenario can run, behind one small interface for the runner and its log.
+
+Each one computes torques from the plant state and names the extra log columns it fills:
+``joint_pd`` none; ``balance`` the ICP layer's quantities (ICP, desired ICP and COP, case, α,
+stepping phase).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from wbc.balance.layer import BalanceParams
+from wbc.balance.step_planner import StepLimits
+from wbc.config.scenario import BalanceControllerConfig, ControllerConfig, JointPdConfig
+from wbc.control.balance_controller import BalanceController
+from wbc.control.joint_pd import JointPD
+from wbc.control.stepping import SteppingParams
+from wbc.distribution.alpha_split import AlphaSplit
+from wbc.model.robot_model import RobotModel
+from wbc.plant.mujoco_plant import PlantState
+
+__all__ = ["BALANCE_COLUMNS", "ScenarioController", "make_controller"]
+
+BALANCE_COLUMNS = (
+    "icp_x",
+    "icp_y",
+    "icp_d_x",
+    "icp_d_y",
+    "cop_d_x",
+    "cop_d_y",
+    "case",
+    "alpha_0",
+    "alpha_1",
+    "alpha_law_0",
+    "phase",
+    "steps",
+)
+
+
+class ScenarioController(Protocol):
+    """What the runner needs from a controller."""
+
+    extra_columns: tuple[str, ...]
+
+    def compute(self, state: PlantState) -> np.ndarray:
+        """Joint torques (nj,) [N m]; updates the model at the state."""
+        ...
+
+    def extra_row(self) -> tuple[float | str, ...]:
+        """Values of ``extra_columns`` for the last :meth:`compute`."""
+        ...
+
+    def support_polygon(self) -> np.ndarray | None:
+        """Vertices (n, 2) of the current support polygon, if the controller has one."""
+        ...
+
+
+@dataclass
+class _JointPdRun:
+    controller: JointPD
+    extra_columns: tuple[str, ...] = ()
+
+    def compute(self, state: PlantState) -> np.ndarray:
+        return self.controller.compute(state.q, state.v)
+
+    def extra_row(self) -> tuple[float | str, ...]:
+        return ()
+
+    def support_polygon(self) -> np.ndarray | None:
+        return None
+
+
+@dataclass
+class _BalanceRun:
+    controller: BalanceController
+    extra_columns: tuple[str, ...] = BALANCE_COLUMNS
+
+    def compute(self, state: PlantState) -> np.ndarray:
+        return self.controller.compute(state)
+
+    def extra_row(self) -> tuple[float | str, ...]:
+        b = self.controller.last_balance
+        r = self.controller.last_result
+        c = self.controller.last_contacts
+        if b is None or r is None or c is None:
+            raise RuntimeError("extra_row before compute")
+        return (
+            *b.icp,
+            *b.icp_d,
+            *b.cop_d,
+            b.case.value,
+            *r.alpha,
+            float(b.alpha[0]),
+            c.phase.value,
+            float(self.controller.stepping.steps_taken),
+        )
+
+    def support_polygon(self) -> np.ndarray | None:
+        b = self.controller.last_balance
+        return None if b is None else b.sp.vertices
+
+
+def make_controller(
+    config: ControllerConfig, model: RobotModel, q_ref: np.ndarray
+) -> ScenarioController:
+    """Controller for a scenario's ``controller`` section; ``q_ref`` (nj,) is the stance posture."""
+    if isinstance(config, JointPdConfig):
+        return _JointPdRun(JointPD(model, q_ref, config.kp, config.kd, config.gravity_compensation))
+    if isinstance(config, BalanceControllerConfig):
+        icp = config.icp
+        params = BalanceParams(
+            k_icp=icp.k_icp,
+            t_s=icp.t_s,
+            sz_ratio=icp.sz_ratio,
+            alpha_law=icp.alpha_law,
+            lam=icp.lam,
+            alpha_blend=icp.alpha_blend,
+            cop_margin=icp.cop_margin,
+            trunk_priority=icp.trunk_priority,
+            kz=icp.kz,
+            dz=icp.dz,
+            k_rot=icp.k_rot,
+            d_rot=icp.d_rot,
+            step_limits=StepLimits(**icp.step_limits.model_dump()),
+        )
+        stepping = SteppingParams(**config.stepping.model_dump())
+        strategy = AlphaSplit()
+        return _BalanceRun(BalanceController(model, strategy, params, stepping))
+    raise TypeError(f"no controller for {type(config).__name__}")  # pragma: no cover

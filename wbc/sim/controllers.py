@@ -22,7 +22,7 @@ from wbc.distribution.alpha_split import AlphaSplit
 from wbc.model.robot_model import RobotModel
 from wbc.plant.mujoco_plant import PlantState
 
-__all__ = ["BALANCE_COLUMNS", "ScenarioController", "make_controller"]
+__all__ = ["BALANCE_COLUMNS", "BalanceRun", "ScenarioController", "make_controller"]
 
 BALANCE_COLUMNS = (
     "icp_x",
@@ -74,7 +74,7 @@ class _JointPdRun:
 
 
 @dataclass
-class _BalanceRun:
+class BalanceRun:
     controller: BalanceController
     extra_columns: tuple[str, ...] = BALANCE_COLUMNS
 
@@ -128,5 +128,5 @@ def make_controller(
         )
         stepping = SteppingParams(**config.stepping.model_dump())
         strategy = AlphaSplit()
-        return _BalanceRun(BalanceController(model, strategy, params, stepping))
+        return BalanceRun(BalanceController(model, strategy, params, stepping))
     raise TypeError(f"no controller for {type(config).__name__}")  # pragma: no cover

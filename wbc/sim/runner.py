@@ -22,7 +22,8 @@ from wbc.model.robot_model import RobotModel
 from wbc.model.stance import compute_stance
 from wbc.plant.mujoco_plant import MujocoPlant
 from wbc.plant.push import Push
-from wbc.sim.controllers import _BalanceRun, make_controller
+from wbc.report.fig7 import plot_fig7
+from wbc.sim.controllers import BalanceRun, make_controller
 from wbc.sim.recorder import Recorder
 
 __all__ = ["RunSummary", "build_plant", "default_out_dir", "run_scenario"]
@@ -50,6 +51,7 @@ class RunSummary:
         ticks: control ticks run.
         wall_time: wall-clock time of the loop [s].
         log_path: the CSV log.
+        figures: the Fig. 7 PNGs (balance-controller runs), else empty.
     """
 
     scenario: str
@@ -65,6 +67,7 @@ class RunSummary:
     ticks: int
     wall_time: float
     log_path: Path
+    figures: tuple[Path, ...] = ()
 
     def lines(self) -> list[str]:
         """Human-readable summary lines."""
@@ -82,6 +85,7 @@ class RunSummary:
             f"base drift    {self.max_base_drift * 100:.2f} cm max (horizontal)",
             f"COM speed     {self.max_com_speed:.3f} m/s max (horizontal)",
             f"log           {self.log_path}",
+            *(f"figure        {path}" for path in self.figures),
         ]
 
 
@@ -167,7 +171,7 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
     controller = make_controller(scenario.controller, model, stance.q[model.actuated_v + 1])
     control = controller.compute
     state = plant.reset(stance.q, settle_time=scenario.stance.settle_time, hold=control)
-    if isinstance(controller, _BalanceRun):
+    if isinstance(controller, BalanceRun):
         controller.controller.reset()  # the run starts with no plan and double support
     out = out_dir if out_dir is not None else default_out_dir(scenario)
     joints = robot.description.joint_names
@@ -226,6 +230,11 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
         if scenario.pushes
         else np.zeros(3)
     )
+    figures: tuple[Path, ...] = ()
+    if isinstance(controller, BalanceRun):
+        windows = [(p.start, p.end) for p in scenario.pushes]
+        sz_ratio = controller.controller.layer.params.sz_ratio
+        figures = tuple(plot_fig7(out, windows, sz_ratio))
     return RunSummary(
         scenario=scenario.name,
         robot=robot.name,
@@ -240,4 +249,5 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
         ticks=tick,
         wall_time=wall,
         log_path=out / LOG_FILE,
+        figures=figures,
     )

@@ -100,9 +100,8 @@ def test_no_correction_inside_sz_and_icp_stays(run: dict[str, object]) -> None:
     settled = [r for r in rows if float(r["t"]) >= START + DURATION + 0.1]
     icps = np.array([r["icp"] for r in settled])
     drift = float(np.linalg.norm(icps[-1] - icps[0]))
-    print(
-        f"ICP drift after the push: {drift * 1000:.1f} mm over {settled[-1]['t'] - settled[0]['t']:.2f} s"
-    )
+    span = float(settled[-1]["t"]) - float(settled[0]["t"])  # type: ignore[arg-type]
+    print(f"ICP drift after the push: {drift * 1000:.1f} mm over {span:.2f} s")
     assert drift < 0.01
 
 

@@ -110,6 +110,7 @@ class SteppingLogic:
         self._t_phase = 0.0
         self._trajectory: SwingTrajectory | None = None
         self._landing_start: np.ndarray | None = None
+        self._swing_yaw = 0.0
         self.steps_taken = 0
         self.anchors: np.ndarray | None = None
 
@@ -167,6 +168,9 @@ class SteppingLogic:
             unloaded = normal_force[swing] < p.unload_fraction * self.weight
             if unloaded or ramp >= 1.0:
                 end = np.array([plan.step_location[0], plan.step_location[1], 0.0])
+                # The swing sole lands parallel to the support sole (the step planner keeps its
+                # box in the support foot's frame); without a yaw target it drifted by ~45°.
+                self._swing_yaw = float(sole_yaws[support])
                 # Land when eq. (7) brings the ICP to the planned polygon centre, if time allows.
                 duration = max(p.swing_duration, plan.t_touchdown - t)
                 self._trajectory = SwingTrajectory(
@@ -192,7 +196,7 @@ class SteppingLogic:
                 self._landing_start = traj.end.copy()
             else:
                 pos, vel, acc = traj.sample(t)
-                target = SwingTarget(swing, pos, vel, acc, float(sole_yaws[swing]))
+                target = SwingTarget(swing, pos, vel, acc, self._swing_yaw)
                 return ContactPlan(Phase.SWING, stance_single, 1.0, support, target)
 
         # LANDING: press the sole down slowly until the ground carries it.
@@ -203,7 +207,7 @@ class SteppingLogic:
         depth = p.landing_speed * (t - self._t_phase)
         pos = self._landing_start - np.array([0.0, 0.0, depth])
         vel = np.array([0.0, 0.0, -p.landing_speed])
-        target = SwingTarget(swing, pos, vel, np.zeros(3), float(sole_yaws[swing]))
+        target = SwingTarget(swing, pos, vel, np.zeros(3), self._swing_yaw)
         return ContactPlan(Phase.LANDING, stance_single, 1.0, support, target)
 
     def _enter(self, phase: Phase, t: float) -> None:

@@ -15,8 +15,11 @@
 # t_s: the paper's 1 s is its operator's minimal step time. exo12 takes the step itself, in
 # about 0.4 s (weight shift + swing); with t_s = 1 s eq. (7) extrapolates the ICP ~2 m away.
 #
-# Status (see README): in MuJoCo push 1 gives the paper's outcome; after push 2 the ICP leaves
-# the SP and the stepping that follows does not yet recover.
+# Status (see README): in MuJoCo push 1 gives the paper's outcome (inside SZ, no correction).
+# Push 2 ends with the ICP 4 mm outside the SP (an ideal LIP of the same controller keeps it
+# 1.6 cm inside): the pushes act at the phantom's centre, 0.345 m above the COM, and the trunk
+# moment that answers them takes COP authority the LIP does not need. The robot then steps to
+# recover; push 3's steps do not yet end standing.
 name: paper_scenarios
 robot: exo12
 duration: 8.0

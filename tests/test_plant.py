@@ -133,3 +133,31 @@ def test_fall_detected_when_robot_tips_over() -> None:
         if state.fallen:
             break
     assert state.fallen
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_contact_wrenches_match_mj_contact_force(name: str) -> None:
+    """The one-pass efc_force reading equals the per-contact ``mj_contactForce`` sum."""
+    push = Push(get_robot(name).description.push_body, (0, 0, 0), (80.0, -40.0, 0.0), 0.0, 0.1)
+    standing = make_standing(name, pushes=(push,), settle=0.2)
+    plant = standing.plant
+    model, data = plant.model, plant.data
+    sole_geoms = [model.geom(s).id for s in ("left_sole", "right_sole")]
+    sole_sites = [model.site(s).id for s in ("left_sole", "right_sole")]
+    force6 = np.zeros(6)
+    for _ in range(50):
+        state = standing.run(0.001)
+        expected = np.zeros((2, 6))
+        for i in range(data.ncon):
+            contact = data.contact[i]
+            foot = [k for k, g in enumerate(sole_geoms) if g in (contact.geom1, contact.geom2)]
+            if not foot:
+                continue
+            mujoco.mj_contactForce(model, data, i, force6)
+            f_world = contact.frame.reshape(3, 3).T @ force6[:3]
+            if contact.geom1 == sole_geoms[foot[0]]:
+                f_world = -f_world  # the force acts on geom2
+            origin = data.site_xpos[sole_sites[foot[0]]]
+            expected[foot[0], :3] += f_world
+            expected[foot[0], 3:] += np.cross(contact.pos - origin, f_world)
+        np.testing.assert_allclose(state.contacts.wrench_feet_world, expected, atol=1e-9)

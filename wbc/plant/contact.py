@@ -157,22 +157,26 @@ class ContactSensor:
                 Mf[1] += pz * fx - px * fz
                 Mf[2] += px * fy - py * fx
         origins = data.site_xpos[self._sites].tolist()
-        wrench = np.empty((n_feet, 6))
-        cops = np.empty((n_feet, 3))
+        rows, cop_rows = [], []
+        tfx = tfy = tfz = tmx = tmy = 0.0
         for k in range(n_feet):
             (fx, fy, fz), (mx, my, mz), (ox, oy, oz) = F[k], M[k], origins[k]
             # moment about the sole origin: m_o = m_0 - o × f
-            wrench[k] = (
-                fx,
-                fy,
-                fz,
-                mx - (oy * fz - oz * fy),
-                my - (oz * fx - ox * fz),
-                mz - (ox * fy - oy * fx),
+            rows.append(
+                (
+                    fx,
+                    fy,
+                    fz,
+                    mx - (oy * fz - oz * fy),
+                    my - (oz * fx - ox * fz),
+                    mz - (ox * fy - oy * fx),
+                )
             )
-            cops[k] = self._cop(fx, fy, fz, mx, my)
-        total = [sum(f[j] for f in F) for j in range(3)]
-        cop = self._cop(total[0], total[1], total[2], sum(m[0] for m in M), sum(m[1] for m in M))
+            cop_rows.append(self._cop(fx, fy, fz, mx, my))
+            tfx, tfy, tfz, tmx, tmy = tfx + fx, tfy + fy, tfz + fz, tmx + mx, tmy + my
+        wrench = np.array(rows)
+        cops = np.array(cop_rows)
+        cop = self._cop(tfx, tfy, tfz, tmx, tmy)
         return ContactMeasurement(
             wrench_feet_world=wrench,
             cop_feet_world=cops,

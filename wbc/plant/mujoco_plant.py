@@ -164,6 +164,8 @@ class MujocoPlant:
         )
 
     def _apply_pushes(self) -> None:
+        if not self._pushes:
+            return
         xfrc = self.data.xfrc_applied
         xfrc[:] = 0.0
         for body, point, force, start, end in self._pushes:

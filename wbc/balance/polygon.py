@@ -81,7 +81,8 @@ class ConvexPolygon:
         if self.is_degenerate:
             return 0.0
         x, y = self.vertices[:, 0], self.vertices[:, 1]
-        return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+        xn, yn = _next(x), _next(y)
+        return 0.5 * float(np.dot(x, yn) - np.dot(y, xn))
 
     @property
     def centroid(self) -> np.ndarray:
@@ -89,7 +90,7 @@ class ConvexPolygon:
         if self.is_degenerate:
             return self.vertices.mean(axis=0)
         x, y = self.vertices[:, 0], self.vertices[:, 1]
-        xn, yn = np.roll(x, -1), np.roll(y, -1)
+        xn, yn = _next(x), _next(y)
         cross = x * yn - xn * y
         a6 = 3.0 * cross.sum()
         return np.array([((x + xn) * cross).sum() / a6, ((y + yn) * cross).sum() / a6])
@@ -109,15 +110,18 @@ class ConvexPolygon:
         return self.signed_distance(p) >= -tolerance
 
     def boundary_point(self, p: np.ndarray) -> np.ndarray:
-        """Closest point of the boundary to p (2,)."""
+        """Closest point of the boundary to p (2,): the nearest of the edge projections."""
         p = np.asarray(p, dtype=float)
-        best, best_d = self.vertices[0], np.inf
-        for a, b in self.edges():
-            c = project_onto_segment(p, a, b)
-            d = float(np.linalg.norm(p - c))
-            if d < best_d:
-                best, best_d = c, d
-        return best
+        v = self.vertices
+        if len(v) == 1:
+            return v[0].copy()
+        a = v if len(v) > 2 else v[:1]
+        b = _next(v) if len(v) > 2 else v[1:]
+        ab = b - a
+        denom = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
+        s = np.clip(np.einsum("ij,ij->i", p - a, ab) / denom, 0.0, 1.0)
+        candidates = a + s[:, None] * ab
+        return candidates[np.argmin(np.einsum("ij,ij->i", candidates - p, candidates - p))]
 
     def signed_distance(self, p: np.ndarray) -> float:
         """Distance from p to the boundary [m]: positive inside, negative outside, 0 on it.
@@ -132,7 +136,7 @@ class ConvexPolygon:
 
     def _strictly_inside(self, p: np.ndarray) -> bool:
         v = self.vertices
-        e = np.roll(v, -1, axis=0) - v
+        e = _next(v) - v
         w = p - v
         return bool(np.all(e[:, 0] * w[:, 1] - e[:, 1] * w[:, 0] > 0.0))
 
@@ -156,21 +160,22 @@ class ConvexPolygon:
             return self
         v = self.vertices
         n = len(v)
-        e = np.roll(v, -1, axis=0) - v
+        e = _next(v) - v
         normals = np.column_stack([-e[:, 1], e[:, 0]]) / np.linalg.norm(e, axis=1)[:, None]
         offsets = np.einsum("ij,ij->i", normals, v) + margin
-        points = []
-        for i in range(n):
-            for j in range(i + 1, n):
-                A = np.array([normals[i], normals[j]])
-                if abs(np.linalg.det(A)) < 1e-12:
-                    continue
-                x = np.linalg.solve(A, np.array([offsets[i], offsets[j]]))
-                if np.all(normals @ x >= offsets - 1e-12):
-                    points.append(x)
-        if not points:
+        # All pairwise intersections at once (Cramer's rule), then keep the feasible ones.
+        i, j = np.triu_indices(n, k=1)
+        a1, b1, c1 = normals[i, 0], normals[i, 1], offsets[i]
+        a2, b2, c2 = normals[j, 0], normals[j, 1], offsets[j]
+        det = a1 * b2 - a2 * b1
+        ok = np.abs(det) > 1e-12
+        safe = np.where(ok, det, 1.0)
+        xy = np.column_stack([(c1 * b2 - c2 * b1) / safe, (a1 * c2 - a2 * c1) / safe])[ok]
+        feasible = np.all(xy @ normals.T >= offsets - 1e-12, axis=1)
+        points = xy[feasible]
+        if len(points) == 0:
             return ConvexPolygon(self.centroid.reshape(1, 2))
-        return ConvexPolygon.hull(np.array(points))
+        return ConvexPolygon.hull(points)
 
     def scaled(self, ratio: float) -> ConvexPolygon:
         """The polygon scaled by ``ratio`` about its centroid: :math:`v' = c + r (v - c)`."""
@@ -178,12 +183,16 @@ class ConvexPolygon:
         return ConvexPolygon(c + ratio * (self.vertices - c))
 
 
+def _next(v: np.ndarray) -> np.ndarray:
+    """The vertices shifted by one, ``v[(i + 1) % n]`` (a cheaper ``_next(v)``)."""
+    return np.concatenate([v[1:], v[:1]])
+
+
 def _unique(points: np.ndarray, tolerance: float) -> np.ndarray:
-    kept: list[np.ndarray] = []
-    for p in points:
-        if all(np.linalg.norm(p - k) > tolerance for k in kept):
-            kept.append(p)
-    return np.array(kept)
+    """Points with near-duplicates (closer than ``tolerance``) removed, first occurrence kept."""
+    d = np.linalg.norm(points[:, None, :] - points[None, :, :], axis=2)
+    duplicate = np.tril(d <= tolerance, k=-1).any(axis=1)
+    return points[~duplicate]
 
 
 def _diameter(points: np.ndarray) -> float:

@@ -35,7 +35,7 @@ def cop_of_wrench(wrench_com: np.ndarray, com: np.ndarray) -> np.ndarray:
 def _halfplanes(polygon: ConvexPolygon) -> tuple[np.ndarray, np.ndarray]:
     """(G, h) with :math:`G x \\le h` exactly inside a CCW convex polygon."""
     v = polygon.vertices
-    e = np.roll(v, -1, axis=0) - v
+    e = np.concatenate([v[1:], v[:1]]) - v
     inward = np.column_stack([-e[:, 1], e[:, 0]])
     return -inward, -np.einsum("ij,ij->i", inward, v)
 

@@ -175,7 +175,8 @@ class IcpLayerConfig(_Record):
 
     Attributes mirror :class:`wbc.balance.layer.BalanceParams`: ``k_icp`` [1/s] (paper 100),
     ``t_s`` [s] (paper 1), ``sz_ratio`` (paper 0.7, linear), ``alpha_law``, ``lam`` (< 0),
-    ``alpha_blend``, ``cop_margin`` [m], ``trunk_priority``, ``kz`` [1/s²], ``dz`` [1/s],
+    ``alpha_blend``, ``cop_margin`` [m], ``trunk_priority``, ``icp_priority_in_step``,
+    ``kz`` [1/s²], ``dz`` [1/s],
     ``k_rot`` [N m/rad], ``d_rot`` [N m s/rad], ``step_limits``.
     """
 
@@ -187,6 +188,7 @@ class IcpLayerConfig(_Record):
     alpha_blend: NonNegativeFloat = 0.1
     cop_margin: NonNegativeFloat = 0.01
     trunk_priority: Bool = True
+    icp_priority_in_step: Bool = True
     kz: NonNegativeFloat = 100.0
     dz: NonNegativeFloat = 20.0
     k_rot: NonNegativeFloat = 800.0

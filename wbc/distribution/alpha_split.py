@@ -73,6 +73,8 @@ class AlphaSplit:
         hold_gains: stance-foot drift correction gains (acceleration level).
         realizable_alpha: limit α to the range where eq. (1) can realise the desired COP (the
             per-foot COPs are kept ``cop_margin`` inside the sole edges, see the layer).
+        min_alpha: smallest share of each foot in double support (outside a step's weight
+            shift), so that no stance foot is unloaded.
     """
 
     swing_gains: FootGains = field(default_factory=FootGains)
@@ -80,6 +82,7 @@ class AlphaSplit:
         default_factory=lambda: FootGains(kp=100.0, kd=20.0, kp_rot=100.0, kd_rot=20.0)
     )
     realizable_alpha: bool = True
+    min_alpha: float = 0.1
     name: str = "alpha_split"
 
     def compute(
@@ -95,7 +98,10 @@ class AlphaSplit:
             interval = realizable_alpha_range(target, soles[0], soles[1])
             if interval is not None:
                 alpha[0] = min(interval[1], max(interval[0], alpha[0]))
-                alpha[1] = 1.0 - alpha[0]
+            # Keep a load on both feet in double support: an unloaded stance foot has no
+            # friction to hold it (one slid 12 cm in MuJoCo after a step).
+            alpha[0] = min(1.0 - self.min_alpha, max(self.min_alpha, alpha[0]))
+            alpha[1] = 1.0 - alpha[0]
         sole_positions = np.array([p.translation for p in model.sole_placements_world])
         wrenches = foot_wrenches_from_com_wrench(
             balance.w_act, alpha, model.com, sole_positions, soles

@@ -120,6 +120,7 @@ def make_controller(
             alpha_blend=icp.alpha_blend,
             cop_margin=icp.cop_margin,
             trunk_priority=icp.trunk_priority,
+            icp_priority_in_step=icp.icp_priority_in_step,
             kz=icp.kz,
             dz=icp.dz,
             k_rot=icp.k_rot,

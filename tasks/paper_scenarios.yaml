@@ -15,14 +15,13 @@
 # t_s: the paper's 1 s is its operator's minimal step time. exo12 takes the step itself, in
 # about 0.4 s (weight shift + swing); with t_s = 1 s eq. (7) extrapolates the ICP ~2 m away.
 #
-# Status (see README): in MuJoCo push 1 gives the paper's outcome (inside SZ, no correction).
-# Push 2: an ideal LIP of the same controller keeps the ICP 1.6 cm inside the SP, i.e. only
-# 0.65 cm inside the region the COP can reach (soles minus the 1 cm cop_margin). In MuJoCo the
-# ICP ends about 1 cm further out, on that region's edge, and drifts out of the SP: the pushes act
-# at the phantom's centre, 0.345 m above the COM, and the trunk moment that answers them takes
-# COP authority (trunk_priority: true), or, with trunk_priority: false, the trunk pitches
-# 0.17 rad and the realised ground force falls short. The robot then steps (usually twice) and
-# recovers; push 3's steps do not yet end standing.
+# Status (see README): the robot ends standing after all three pushes; push 1 gives the paper's
+# outcome (inside SZ, no correction). Push 2: an ideal LIP of the same controller keeps the ICP
+# 1.6 cm inside the SP, i.e. only 0.65 cm inside the region the COP can reach (soles minus the
+# 1 cm cop_margin). In MuJoCo the ICP ends about 1 cm further out, on that region's edge, and
+# drifts out of the SP: the pushes act at the phantom's centre, 0.345 m above the COM, and the
+# trunk moment that answers them takes COP authority. The robot takes two steps and recovers;
+# from that wider stance push 3 stays inside the SP and is corrected without a step.
 name: paper_scenarios
 robot: exo12
 duration: 8.0

@@ -111,20 +111,10 @@ def make_controller(
         return _JointPdRun(JointPD(model, q_ref, config.kp, config.kd, config.gravity_compensation))
     if isinstance(config, BalanceControllerConfig):
         icp = config.icp
+        # The YAML record mirrors BalanceParams field for field (kept import-light: reading a
+        # scenario loads no numerics); the test below checks the two stay in step.
         params = BalanceParams(
-            k_icp=icp.k_icp,
-            t_s=icp.t_s,
-            sz_ratio=icp.sz_ratio,
-            alpha_law=icp.alpha_law,
-            lam=icp.lam,
-            alpha_blend=icp.alpha_blend,
-            cop_margin=icp.cop_margin,
-            trunk_priority=icp.trunk_priority,
-            icp_priority_in_step=icp.icp_priority_in_step,
-            kz=icp.kz,
-            dz=icp.dz,
-            k_rot=icp.k_rot,
-            d_rot=icp.d_rot,
+            **icp.model_dump(exclude={"step_limits"}),
             step_limits=StepLimits(**icp.step_limits.model_dump()),
         )
         stepping = SteppingParams(**config.stepping.model_dump())

@@ -1,0 +1,42 @@
+"""The YAML records and the library's parameter records they feed stay in step.
+
+The config layer does not import the numerical library (reading a scenario must stay cheap), so
+``IcpLayerConfig`` / ``SteppingConfig`` repeat the fields of ``BalanceParams`` / ``SteppingParams``.
+This test fails when a field or a default drifts between the two.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from wbc.balance.layer import BalanceParams
+from wbc.balance.step_planner import StepLimits
+from wbc.config.scenario import IcpLayerConfig, StepLimitsConfig, SteppingConfig
+from wbc.control.stepping import SteppingParams
+
+
+@pytest.mark.parametrize(
+    ("record", "params"),
+    [
+        (IcpLayerConfig, BalanceParams),
+        (SteppingConfig, SteppingParams),
+        (StepLimitsConfig, StepLimits),
+    ],
+)
+def test_yaml_record_mirrors_params(record: type, params: type) -> None:
+    library = {f.name: f for f in dataclasses.fields(params)}
+    yaml_fields = record.model_fields
+    # every YAML field exists in the library record (gravity stays a library constant)
+    assert set(yaml_fields) <= set(library)
+    assert set(library) - set(yaml_fields) <= {"g"}
+    defaults = params()
+    yaml_defaults = record()
+    for name in yaml_fields:
+        value = getattr(yaml_defaults, name)
+        expected = getattr(defaults, name)
+        if dataclasses.is_dataclass(expected):
+            assert value.model_dump() == dataclasses.asdict(expected), name
+        else:
+            assert value == expected, name

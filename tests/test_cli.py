@@ -112,15 +112,18 @@ def test_run_writes_log_pandas_reads(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert (log["fz_left"] + log["fz_right"]).mean() == pytest.approx(83.0 * 9.81, rel=0.01)
 
 
-def test_missing_model_file_is_model_error(tmp_path: Path) -> None:
-    env = dict(os.environ, WBC_MODELS_DIR=str(tmp_path))
-    proc = subprocess.run(
-        [sys.executable, "-m", "wbc", "models", "exo12"],
-        capture_output=True,
-        text=True,
-        env=env,
-        check=False,
+def _wbc(*args: str, models_dir: Path | None = None) -> subprocess.CompletedProcess[str]:
+    """Run ``python -m wbc ARGS`` in a subprocess (optionally with another models folder)."""
+    env = dict(os.environ)
+    if models_dir is not None:
+        env["WBC_MODELS_DIR"] = str(models_dir)
+    return subprocess.run(
+        [sys.executable, "-m", "wbc", *args], capture_output=True, text=True, env=env, check=False
     )
+
+
+def test_missing_model_file_is_model_error(tmp_path: Path) -> None:
+    proc = _wbc("models", "exo12", models_dir=tmp_path)
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
     assert "exo12.xml" in proc.stderr and "not found" in proc.stderr
@@ -129,14 +132,7 @@ def test_missing_model_file_is_model_error(tmp_path: Path) -> None:
 def test_malformed_model_file_is_model_error(tmp_path: Path) -> None:
     (tmp_path / "exo12").mkdir()
     (tmp_path / "exo12" / "exo12.xml").write_text("<mujoco><worldbody><body name='x'>")
-    env = dict(os.environ, WBC_MODELS_DIR=str(tmp_path))
-    proc = subprocess.run(
-        [sys.executable, "-m", "wbc", "models", "exo12"],
-        capture_output=True,
-        text=True,
-        env=env,
-        check=False,
-    )
+    proc = _wbc("models", "exo12", models_dir=tmp_path)
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
     assert proc.stderr.startswith("wbc: error: exo12:") and "exo12.xml" in proc.stderr
@@ -144,8 +140,6 @@ def test_malformed_model_file_is_model_error(tmp_path: Path) -> None:
 
 
 def test_bad_command_line_exits_2() -> None:
-    proc = subprocess.run(
-        [sys.executable, "-m", "wbc", "run"], capture_output=True, text=True, check=False
-    )
+    proc = _wbc("run")
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr

@@ -123,8 +123,9 @@ def test_allocate_unreachable_target_is_nearest(seed: int, yaws: tuple[float, fl
         assert residual <= brute + 1e-9
 
 
-@pytest.mark.parametrize("yaws", [(0.0, 0.0), (0.3, 0.3)])
-def test_allocate_at_realizable_range_ends_equal_yaw(yaws: tuple[float, float]) -> None:
+@pytest.mark.parametrize("yaws", [(0.0, 0.0), (0.3, 0.3), (0.0, 0.1)])
+def test_allocate_at_realizable_range_ends(yaws: tuple[float, float]) -> None:
+    """At both ends of the realizable α range (where alpha_split clamps α) the target is hit."""
     rng = np.random.default_rng(30)
     soles = make_soles(*yaws)
     polys = [ConvexPolygon.hull(s) for s in soles]
@@ -136,28 +137,11 @@ def test_allocate_at_realizable_range_ends_equal_yaw(yaws: tuple[float, float]) 
             continue
         for a in interval:
             alpha = np.array([a, 1 - a])
+            assert reachable(a, target, soles)  # independent: target in the Minkowski sum
             cops = allocate_cops(alpha, target, polys)
             assert float(np.linalg.norm(alpha @ cops - target)) < QP_TOL
             checked += 1
     assert checked > 20
-
-
-def test_allocate_reachable_at_range_ends_different_yaws() -> None:
-    rng = np.random.default_rng(0)
-    soles = make_soles(0.0, 0.1)
-    polys = [ConvexPolygon.hull(s) for s in soles]
-    pts = np.vstack(soles)
-    worst = 0.0
-    for target in rng.uniform(pts.min(axis=0), pts.max(axis=0), size=(30, 2)):
-        interval = realizable_alpha_range(target, polys[0], polys[1])
-        if interval is None:
-            continue
-        for a in interval:
-            alpha = np.array([a, 1 - a])
-            assert reachable(a, target, soles)  # independent: target in the Minkowski sum
-            cops = allocate_cops(alpha, target, polys)
-            worst = max(worst, float(np.linalg.norm(alpha @ cops - target)))
-    assert worst < QP_TOL
 
 
 def test_allocate_single_loaded_foot_projects() -> None:

@@ -1,7 +1,8 @@
 """RobotModel: the controller's view of the robot, and the one place that calls Pinocchio per tick.
 
 :meth:`RobotModel.update` runs one ``computeAllTerms`` pass (mass matrix, nonlinear effects, COM
-and its Jacobian, joint Jacobians) plus frame placements, and caches what the controller reads:
+and its Jacobian, joint Jacobians), frame placements, and one ``forwardKinematics`` pass at zero
+acceleration for the soles' drift terms :math:`\\dot J v`, and caches what the controller reads:
 
 .. math:: M(q)\\dot v + h(q, v) = S^T\\tau + \\sum_i J_i^T(q)\\, w_i
 

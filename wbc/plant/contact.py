@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-__all__ = ["ContactMeasurement", "ContactSensor", "cop_on_ground"]
+__all__ = ["ContactMeasurement", "ContactSensor"]
 
 
 @dataclass(frozen=True)
@@ -56,23 +56,6 @@ class ContactMeasurement:
     def force_total_world(self) -> np.ndarray:
         """Sum of the feet's contact forces [N], shape (3,)."""
         return self.wrench_feet_world[:, :3].sum(axis=0)
-
-
-def cop_on_ground(
-    force: np.ndarray, moment: np.ndarray, origin: np.ndarray, z_ground: float, min_fz: float
-) -> np.ndarray:
-    """COP (3,) on the plane :math:`z = z_g` of a wrench (force, moment about ``origin``) [m]."""
-    fz = force[2]
-    if fz < min_fz:
-        return np.full(3, np.nan)
-    rz = origin[2] - z_ground
-    return np.array(
-        [
-            origin[0] - (moment[1] + rz * force[0]) / fz,
-            origin[1] + (moment[0] - rz * force[1]) / fz,
-            z_ground,
-        ]
-    )
 
 
 class ContactSensor:
@@ -191,5 +174,5 @@ class ContactSensor:
         if fz < self.min_normal_force:
             return (np.nan, np.nan, np.nan)
         zg = self._ground_z
-        # cop_on_ground with origin (0, 0, 0): r_z = -z_g
+        # the module formula with the origin o = (0, 0, 0): o_z - z_g = -z_g
         return ((-my + zg * fx) / fz, (mx + zg * fy) / fz, zg)

@@ -199,12 +199,3 @@ class JointMap:
         d = self.mj_free_dof
         Tdot_v[d : d + 3] = self.base_rotation(q) @ np.cross(v[3:6], v[0:3])
         return T.T @ (h_mj + M_mj @ Tdot_v)
-
-    def generalized_force_pin(self, q: np.ndarray, tau_mj: np.ndarray) -> np.ndarray:
-        """:math:`\\tau_{pin} = T^T \\tau_{mj}` (nv,) for a MuJoCo generalized force."""
-        return self.velocity_transform(q).T @ tau_mj
-
-    def joint_torques_to_ctrl(self, tau_joints: np.ndarray, out: np.ndarray) -> np.ndarray:
-        """Write controller-order joint torques (nj,) into a MuJoCo ``ctrl`` array (gear 1)."""
-        out[self.mj_actuator] = tau_joints
-        return out

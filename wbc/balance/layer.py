@@ -18,6 +18,7 @@ from wbc.balance.alpha import alpha_from_beta_gamma, beta, gamma, geometric_alph
 from wbc.balance.cases import BalanceCase, classify
 from wbc.balance.lip import cop_for_icp_rate, correction_force, icp, omega0
 from wbc.balance.polygon import ConvexPolygon
+from wbc.balance.reach import reachable_com_height
 from wbc.balance.step_planner import StepLimits, StepPlan, plan_step
 from wbc.balance.support import stability_zone, support_polygon
 from wbc.balance.wrench import actuator_wrench, correction_wrench, limit_to_support
@@ -47,6 +48,10 @@ class BalanceParams:
             first during the swing too, the ICP ran 11 cm past the planned polygon centre and
             isolated 450 N / 600 N pushes ended in falls; with this, both end standing.
         kz, dz: COM height PD of :math:`W_{dyn}` [1/s², 1/s].
+        leg_extension: κ of :mod:`wbc.balance.reach`: the held COM height is lowered where the
+            stance legs would have to extend beyond this fraction of their straight length once
+            the COM is over the ICP (exo12's standing knee bend of 0.7 rad is κ = 0.94).
+        max_lowering: the most the COM height may be lowered for the legs' reach [m].
         k_rot, d_rot: trunk orientation PD of :math:`W_{dyn}` [N m/rad, N m s/rad].
         g: gravity [m/s²].
     """
@@ -63,6 +68,8 @@ class BalanceParams:
     icp_priority_in_step: bool = True
     kz: float = 100.0
     dz: float = 20.0
+    leg_extension: float = 0.97
+    max_lowering: float = 0.12
     k_rot: float = 800.0
     d_rot: float = 80.0
     g: float = 9.81
@@ -77,12 +84,18 @@ class FeetState:
         corners_xy: sole corners, one (4, 2) array per foot [m].
         yaw: sole yaw angles (2,) [rad].
         stance: which feet support the robot (both in double support) (2,) bool.
+        hips_world, ankles_world: hip and ankle joint centres (2, 3) [m], for the legs' reach
+            (:mod:`wbc.balance.reach`); None to hold the COM height regardless.
+        leg_length: hip–ankle distance of a straight leg [m].
     """
 
     centers_xy: np.ndarray
     corners_xy: tuple[np.ndarray, np.ndarray]
     yaw: np.ndarray
     stance: tuple[bool, bool]
+    hips_world: np.ndarray | None = None
+    ankles_world: np.ndarray | None = None
+    leg_length: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -197,6 +210,18 @@ class BalanceLayer:
             # past the planned polygon centre at touchdown.)
             cop_raw = self.plan.cop_t0
         cop_d = sp_inner.project(cop_raw)
+        z_hold = self.z_ref
+        if feet.hips_world is not None and feet.ankles_world is not None:
+            z_reach = reachable_com_height(
+                com,
+                xi,
+                feet.hips_world,
+                feet.ankles_world,
+                feet.stance,
+                feet.leg_length,
+                p.leg_extension,
+            )
+            z_hold = max(min(self.z_ref, z_reach), self.z_ref - p.max_lowering)
         f_corr = correction_force(self.mass, com[:2], cop_d, float(com[2]), p.g)
         w_corr = correction_wrench(f_corr)
         w_act = actuator_wrench(
@@ -204,7 +229,7 @@ class BalanceLayer:
             self.mass,
             float(com[2]),
             float(comd[2]),
-            self.z_ref,
+            z_hold,
             trunk_rotation,
             trunk_omega_world,
             p.kz,

@@ -176,7 +176,8 @@ class IcpLayerConfig(_Record):
     Attributes mirror :class:`wbc.balance.layer.BalanceParams`: ``k_icp`` [1/s] (paper 100),
     ``t_s`` [s] (paper 1), ``sz_ratio`` (paper 0.7, linear), ``alpha_law``, ``lam`` (< 0),
     ``alpha_blend``, ``cop_margin`` [m], ``trunk_priority``, ``icp_priority_in_step``,
-    ``kz`` [1/s²], ``dz`` [1/s],
+    ``kz`` [1/s²], ``dz`` [1/s], ``leg_extension`` (κ, fraction of the straight leg),
+    ``max_lowering`` [m],
     ``k_rot`` [N m/rad], ``d_rot`` [N m s/rad], ``step_limits``.
     """
 
@@ -191,6 +192,8 @@ class IcpLayerConfig(_Record):
     icp_priority_in_step: Bool = True
     kz: NonNegativeFloat = 100.0
     dz: NonNegativeFloat = 20.0
+    leg_extension: Annotated[float, Strict(), Gt(0), Le(1)] = 0.97
+    max_lowering: NonNegativeFloat = 0.12
     k_rot: NonNegativeFloat = 800.0
     d_rot: NonNegativeFloat = 80.0
     step_limits: StepLimitsConfig = StepLimitsConfig()

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+import pinocchio as pin
 
 from wbc.balance.layer import BalanceLayer, BalanceOutput, BalanceParams, FeetState
 from wbc.balance.support import sole_corners
@@ -44,6 +45,10 @@ class BalanceController:
         self.layer = BalanceLayer(model.mass, balance)
         self.stepping = SteppingLogic(model.mass * self.layer.params.g, stepping)
         self.half_size = model.robot.sole_half_size()
+        # Per leg: the hip joint (first of the chain) and the ankle joint (last but one: the two
+        # ankle axes meet at one point on both robots), and the straight leg's hip–ankle length.
+        self._leg_joints = [self._hip_and_ankle(foot) for foot in range(len(model.leg_v))]
+        self.leg_length = self._straight_leg_length()
         self._stance: tuple[bool, bool] = (True, True)
         self.last_balance: BalanceOutput | None = None
         self.last_contacts: ContactPlan | None = None
@@ -55,13 +60,38 @@ class BalanceController:
         self.stepping.reset()
         self._stance = (True, True)
 
+    def _hip_and_ankle(self, foot: int) -> tuple[int, int]:
+        pin_model = self.model.model
+        fid = self.model.sole_frame_ids[foot]
+        chain = [j for j in pin_model.supports[pin_model.frames[fid].parentJoint] if j > 1]
+        return chain[0], chain[-2]
+
+    def _straight_leg_length(self) -> float:
+        """Hip–ankle distance [m] in the neutral (straight-leg) configuration."""
+        pin_model = self.model.model
+        data = pin_model.createData()
+        pin.forwardKinematics(pin_model, data, pin.neutral(pin_model))
+        hip, ankle = self._leg_joints[0]
+        return float(np.linalg.norm(data.oMi[hip].translation - data.oMi[ankle].translation))
+
     def feet_state(self) -> FeetState:
-        """Feet from the model's kinematics, with the current stance flags."""
+        """Feet and leg joints from the model's kinematics, with the current stance flags."""
         placements = self.model.sole_placements_world
         centers = np.array([p.translation[:2] for p in placements])
         corners = tuple(sole_corners(p.translation, p.rotation, self.half_size) for p in placements)
         yaw = np.array([np.arctan2(p.rotation[1, 0], p.rotation[0, 0]) for p in placements])
-        return FeetState(centers, corners, yaw, self._stance)  # type: ignore[arg-type]
+        oMi = self.model.data.oMi
+        hips = np.array([oMi[h].translation for h, _ in self._leg_joints])
+        ankles = np.array([oMi[a].translation for _, a in self._leg_joints])
+        return FeetState(
+            centers,
+            corners,  # type: ignore[arg-type]
+            yaw,
+            self._stance,
+            hips_world=hips,
+            ankles_world=ankles,
+            leg_length=self.leg_length,
+        )
 
     def compute(self, state: PlantState) -> np.ndarray:
         """Joint torques (nj,) [N m] for the plant state."""

@@ -1,0 +1,183 @@
+"""The paper's three accumulated pushes (§5), run from ``tasks/paper_scenarios.yaml`` in MuJoCo.
+
+The scenario file is the README's main command; here it is run tick by tick so that every check
+uses MuJoCo's own measurements (sole sites, contact forces) beside the layer's decisions:
+
+* at rest α ≈ (0.49, 0.51) as in the paper (0.50 ± 0.015 here: symmetric legs);
+* push 1 keeps the ICP inside the SZ with no correction (desired ICP = ICP);
+* push 2 takes the ICP out of the SZ but not out of the SP, and the control brings it back to
+  the SZ before push 3;
+* push 3 takes the ICP out of the SP: one step with the left leg as support; the right sole
+  (MuJoCo site) leaves the ground unloaded and lands on the planned location;
+* the robot never falls and ends standing in double support with its ICP inside the support
+  polygon of the soles MuJoCo reports;
+* in double support the measured COP (contact forces) stays inside the measured support polygon.
+
+The pushes are the paper's scaled by 0.8 (see the scenario file's header for why).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wbc.balance.cases import BalanceCase
+from wbc.balance.polygon import ConvexPolygon
+from wbc.balance.support import sole_corners
+from wbc.config.scenario import load_scenario
+from wbc.control.stepping import Phase
+from wbc.model.robot import load_robot
+from wbc.model.robot_model import RobotModel
+from wbc.model.stance import compute_stance
+from wbc.sim.controllers import BalanceRun, make_controller
+from wbc.sim.runner import build_plant
+
+SCENARIO = Path(__file__).resolve().parents[2] / "tasks" / "paper_scenarios.yaml"
+
+
+@dataclass
+class Trace:
+    t: list[float] = field(default_factory=list)
+    case: list[BalanceCase] = field(default_factory=list)
+    phase: list[Phase] = field(default_factory=list)
+    icp: list[np.ndarray] = field(default_factory=list)
+    icp_d: list[np.ndarray] = field(default_factory=list)
+    sz: list[ConvexPolygon] = field(default_factory=list)
+    alpha: list[np.ndarray] = field(default_factory=list)
+    cop_measured: list[np.ndarray] = field(default_factory=list)
+    sp_measured: list[ConvexPolygon] = field(default_factory=list)
+    normal_force: list[np.ndarray] = field(default_factory=list)
+    right_sole: list[np.ndarray] = field(default_factory=list)
+    plans: list = field(default_factory=list)
+    touchdowns: list[np.ndarray] = field(default_factory=list)
+    fallen: bool = False
+    steps: int = 0
+
+
+@pytest.fixture(scope="module")
+def trace() -> Trace:
+    scenario = load_scenario(SCENARIO)
+    robot = load_robot(scenario.robot)
+    stance = compute_stance(robot, width=scenario.stance.width, stagger=scenario.stance.stagger)
+    plant = build_plant(scenario, robot)
+    model = RobotModel(robot)
+    run = make_controller(scenario.controller, model, stance.q[model.actuated_v + 1])
+    assert isinstance(run, BalanceRun)
+    controller = run.controller
+    state = plant.reset(stance.q, settle_time=scenario.stance.settle_time, hold=run.compute)
+    controller.reset()
+    sites = [plant.model.site(name).id for name in ("left_sole", "right_sole")]
+    half = robot.sole_half_size()
+    out = Trace()
+    for _ in range(round(scenario.duration / scenario.control.period)):
+        # The soles as MuJoCo has them at the start of the tick.
+        soles = [
+            sole_corners(plant.data.site_xpos[s], plant.data.site_xmat[s].reshape(3, 3), half)
+            for s in sites
+        ]
+        tau = run.compute(state)
+        b, c = controller.last_balance, controller.last_contacts
+        assert b is not None and c is not None
+        if b.plan is not None and (not out.plans or out.plans[-1] is not b.plan):
+            out.plans.append(b.plan)
+        t = state.t
+        state = plant.step(tau)
+        out.t.append(t)
+        out.case.append(b.case)
+        out.phase.append(c.phase)
+        out.icp.append(b.icp.copy())
+        out.icp_d.append(b.icp_d.copy())
+        out.sz.append(b.sz)
+        out.alpha.append(b.alpha.copy())
+        out.cop_measured.append(state.contacts.cop_world[:2].copy())
+        out.sp_measured.append(ConvexPolygon.hull(np.vstack(soles)))
+        out.normal_force.append(state.contacts.normal_force.copy())
+        out.right_sole.append(plant.data.site_xpos[sites[1]].copy())
+        if c.touchdown:
+            out.touchdowns.append(plant.data.site_xpos[sites[1]][:2].copy())
+        if state.fallen:
+            out.fallen = True
+            break
+    out.steps = controller.stepping.steps_taken
+    return out
+
+
+def _window(trace: Trace, t0: float, t1: float) -> np.ndarray:
+    t = np.asarray(trace.t)
+    return np.where((t >= t0) & (t < t1))[0]
+
+
+def test_alpha_at_rest_near_the_papers(trace: Trace) -> None:
+    alpha = np.array([trace.alpha[k] for k in _window(trace, 0.5, 1.0)])
+    print(f"alpha at rest {alpha.mean(axis=0).round(3)} (paper 0.49, 0.51)")
+    assert np.all(np.abs(alpha - 0.5) < 0.015)
+
+
+def test_push_1_stays_inside_sz_without_correction(trace: Trace) -> None:
+    ticks = _window(trace, 1.0, 3.0)
+    assert all(trace.case[k] is BalanceCase.INSIDE_SZ for k in ticks)
+    for k in ticks:
+        np.testing.assert_allclose(trace.icp_d[k], trace.icp[k], atol=1e-12)
+    shift = max(np.linalg.norm(trace.icp[k] - trace.icp[ticks[0]]) for k in ticks)
+    print(f"push 1: ICP moved {shift * 100:.1f} cm, inside the SZ throughout")
+    assert shift > 0.03  # the push really moved the ICP
+
+
+def test_push_2_leaves_sz_stays_in_sp_and_is_brought_back(trace: Trace) -> None:
+    ticks = _window(trace, 3.0, 5.0)
+    cases = [trace.case[k] for k in ticks]
+    assert BalanceCase.OUTSIDE_SZ in cases
+    assert BalanceCase.OUTSIDE_SP not in cases
+    first_out = next(k for k in ticks if trace.case[k] is BalanceCase.OUTSIDE_SZ)
+    # signed_distance is positive inside: its negative is how far the ICP is out.
+    outside = max(-trace.sz[k].signed_distance(trace.icp[k]) for k in ticks)
+    back = [-trace.sz[k].signed_distance(trace.icp[k]) for k in _window(trace, 4.5, 5.0)]
+    print(
+        f"push 2: left the SZ at t = {trace.t[first_out]:.3f} s by up to {outside * 100:.1f} cm;"
+        f" before push 3 within {max(back) * 1000:.1f} mm of the SZ"
+    )
+    assert outside > 0.005
+    assert max(back) < 0.002  # on the SZ boundary or inside it
+
+
+def test_push_3_leaves_sp_and_a_step_is_taken_on_the_left_leg(trace: Trace) -> None:
+    ticks = _window(trace, 5.0, 8.0)
+    assert BalanceCase.OUTSIDE_SP in [trace.case[k] for k in ticks]
+    assert len(trace.plans) == 1, "exactly one step"
+    plan = trace.plans[0]
+    assert plan.t0 >= 5.0
+    assert plan.support == 0 and plan.swing == 1  # left leg support, as in the paper
+    swing = [k for k in ticks if trace.phase[k] is Phase.SWING]
+    lift = max(trace.right_sole[k][2] for k in swing) - trace.right_sole[ticks[0]][2]
+    unloaded = any(trace.normal_force[k][1] == 0.0 for k in swing)
+    assert lift > 0.02 and unloaded
+    assert trace.steps == 1 and len(trace.touchdowns) == 1
+    error = float(np.linalg.norm(trace.touchdowns[0] - plan.step_location))
+    print(f"push 3: step planned at t0 = {plan.t0:.3f} s, sole lifted {lift * 100:.1f} cm,")
+    print(f"        landed {error * 1000:.1f} mm from the planned location")
+    assert error < 0.03
+
+
+def test_never_falls_and_ends_standing(trace: Trace) -> None:
+    assert not trace.fallen
+    assert trace.t[-1] > 7.99
+    assert trace.phase[-1] is Phase.DOUBLE_SUPPORT
+    assert all(f > 0.0 for f in trace.normal_force[-1])
+    margin = trace.sp_measured[-1].signed_distance(trace.icp[-1])
+    print(f"final ICP {margin * 100:.1f} cm inside the measured support polygon")
+    assert margin > 0.0
+
+
+def test_measured_cop_inside_support_polygon_in_double_support(trace: Trace) -> None:
+    ticks = [
+        k
+        for k in range(len(trace.t))
+        if trace.phase[k] is Phase.DOUBLE_SUPPORT and np.all(trace.normal_force[k] > 0.0)
+    ]
+    assert len(ticks) > 6000
+    depth = min(trace.sp_measured[k].signed_distance(trace.cop_measured[k]) for k in ticks)
+    print(f"measured COP: at least {depth * 1000:.2f} mm inside the measured SP in double support")
+    assert depth > 0.0

@@ -34,8 +34,9 @@ from wbc.balance.polygon import ConvexPolygon
 from wbc.control.stepping import ContactPlan, Phase
 from wbc.distribution.contact_dynamics import torques_for_contact_wrenches
 from wbc.distribution.cop_allocation import allocate_cops, cop_of_wrench, realizable_alpha_range
+from wbc.distribution.foot_motion import desired_foot_accelerations
 from wbc.distribution.strategy import StrategyResult
-from wbc.distribution.swing_control import FootGains, foot_acceleration
+from wbc.distribution.swing_control import FootGains
 from wbc.model.robot_model import RobotModel
 
 __all__ = ["AlphaSplit", "foot_wrenches_from_com_wrench"]
@@ -106,20 +107,8 @@ class AlphaSplit:
         wrenches = foot_wrenches_from_com_wrench(
             balance.w_act, alpha, model.com, sole_positions, soles
         )
-        accelerations = np.zeros((len(contacts.stance), 6))
-        zero = np.zeros(3)
-        for i, on in enumerate(contacts.stance):
-            rotation = model.sole_placements_world[i].rotation
-            yaw = float(np.arctan2(rotation[1, 0], rotation[0, 0]))
-            if on:
-                anchor = contacts.anchors[i] if contacts.anchors is not None else sole_positions[i]
-                accelerations[i] = foot_acceleration(
-                    model, i, anchor, zero, zero, yaw, self.hold_gains
-                )
-            elif contacts.swing is not None and contacts.swing.foot == i:
-                sw = contacts.swing
-                accelerations[i] = foot_acceleration(
-                    model, i, sw.position, sw.velocity, sw.acceleration, sw.yaw, self.swing_gains
-                )
+        accelerations = desired_foot_accelerations(
+            model, contacts, self.hold_gains, self.swing_gains
+        )
         tau, _ = torques_for_contact_wrenches(model, contacts.stance, wrenches, accelerations)
         return StrategyResult(tau=tau, wrench_feet_world=wrenches, alpha=alpha)

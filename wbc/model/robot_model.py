@@ -1,8 +1,9 @@
 """RobotModel: the controller's view of the robot, and the one place that calls Pinocchio per tick.
 
 :meth:`RobotModel.update` runs one ``computeAllTerms`` pass (mass matrix, nonlinear effects, COM
-and its Jacobian, joint Jacobians), frame placements, and one ``forwardKinematics`` pass at zero
-acceleration for the soles' drift terms :math:`\\dot J v`, and caches what the controller reads:
+and its Jacobian, joint Jacobians, centroidal momentum matrix), frame placements, and one
+``forwardKinematics`` pass at zero acceleration for the drift terms :math:`\\dot J v` (soles, base)
+and :math:`\\dot A_G v` (centroidal momentum, hence the COM), and caches what the controller reads:
 
 .. math:: M(q)\\dot v + h(q, v) = S^T\\tau + \\sum_i J_i^T(q)\\, w_i
 
@@ -15,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from wbc.exceptions import ModelError
 from wbc.model.description import SOLE_FRAMES
 from wbc.model.robot import Robot
 
@@ -37,6 +39,16 @@ class RobotModel:
         sole_twists: :math:`J v` of each sole (origin velocity, angular velocity), (n_feet, 6).
         base_rotation: base orientation, body to world (3, 3).
         base_omega_world: base angular velocity in world axes (3,) [rad/s].
+        base_frame_id: Pinocchio frame of the base body (``description.base_body``).
+        J_base: base frame Jacobian, LOCAL_WORLD_ALIGNED (6, nv).
+        base_drift: :math:`\\dot J_{base} v`, classical, LOCAL_WORLD_ALIGNED (6,) [m/s², rad/s²]
+            (its angular part is 0 for a free-flyer root: :math:`\\omega = R\\,v_{3:6}`).
+        A_G: centroidal momentum matrix (6, nv): :math:`h_G = A_G v` = (linear momentum [kg m/s],
+            angular momentum about the COM [kg m²/s]), world axes.
+        A_G_drift: :math:`\\dot A_G v`, the momentum rate at :math:`\\dot v = 0` (6,) [N, N m].
+        com_drift: COM acceleration at :math:`\\dot v = 0`,
+            :math:`\\dot J_{com} v = (\\dot A_G v)_{0:3} / m` (3,) [m/s²].
+        actuated_q: q indices of the actuated joints, controller order (nj,).
         leg_v: per foot, the v indices of its leg's joints.
         leg_joint_index: per foot, the same joints' positions in controller order.
     """
@@ -64,6 +76,21 @@ class RobotModel:
             self.leg_joint_index.append(
                 np.array([int(np.where(self.actuated_v == iv)[0][0]) for iv in idx_v])
             )
+        self.actuated_q = np.array(
+            [
+                self.model.joints[self.model.getJointId(j)].idx_q
+                for j in robot.description.joint_names
+            ]
+        )
+        base_body = robot.description.base_body
+        if not self.model.existFrame(base_body, pin.FrameType.BODY):
+            raise ModelError(f"{robot.name}: Pinocchio model has no base body frame {base_body!r}")
+        self.base_frame_id = self.model.getFrameId(base_body, pin.FrameType.BODY)
+        self.J_base = np.zeros((6, self.nv))
+        self.base_drift = np.zeros(6)
+        self.A_G = np.zeros((6, self.nv))
+        self.A_G_drift = np.zeros(6)
+        self.com_drift = np.zeros(3)
         #: viscous damping of the actuated joints [N m s/rad] (read by Pinocchio from the model)
         self.joint_damping = np.asarray(self.model.damping)[self.actuated_v].copy()
         self.J_soles = np.zeros((len(SOLE_FRAMES), 6, self.nv))
@@ -94,11 +121,14 @@ class RobotModel:
         self.com[:] = data.com[0]
         self.vcom[:] = data.vcom[0]
         self.J_com[:] = data.Jcom
+        self.A_G[:] = data.Ag  # computeAllTerms runs ccrba: Ag, hg about the COM, world axes
         self.sole_placements_world = [data.oMf[f] for f in self.sole_frame_ids]
         self.base_rotation = data.oMi[1].rotation.copy()
         self.base_omega_world = self.base_rotation @ v[3:6]
         for k, fid in enumerate(self.sole_frame_ids):
             self.J_soles[k] = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+        base = self.base_frame_id
+        self.J_base[:] = pin.getFrameJacobian(model, data, base, pin.LOCAL_WORLD_ALIGNED)
         # Drift J̇v of each sole: its classical acceleration at zero joint acceleration.
         pin.forwardKinematics(model, data, q, v, self._zero_a)
         for k, fid in enumerate(self.sole_frame_ids):
@@ -106,6 +136,13 @@ class RobotModel:
                 model, data, fid, pin.LOCAL_WORLD_ALIGNED
             ).vector
             self.sole_twists[k] = self.J_soles[k] @ v
+        self.base_drift[:] = pin.getFrameClassicalAcceleration(
+            model, data, base, pin.LOCAL_WORLD_ALIGNED
+        ).vector
+        # Same zero-acceleration kinematics: momentum rate at v̇ = 0 (overwrites data.h, data.f,
+        # data.hg, data.com[0] with the same values of hg and COM; all above is already copied).
+        self.A_G_drift[:] = pin.computeCentroidalMomentumTimeVariation(model, data).vector
+        np.multiply(self.A_G_drift[:3], 1.0 / self.mass, out=self.com_drift)
 
     def gravity(self, q: np.ndarray) -> np.ndarray:
         """Generalized gravity :math:`g(q)` (nv,)."""

@@ -59,6 +59,7 @@ from qpsolvers.exceptions import ParamError, ProblemError, QPError
 
 from wbc.exceptions import InfeasibleProblem, SolverError, WbcError
 from wbc.qp.problem import QpProblem
+from wbc.qp.proxqp_backend import solve_proxqp
 
 __all__ = [
     "DEFAULT_SETTINGS",
@@ -82,8 +83,17 @@ DEFAULT_SETTINGS: dict[str, dict[str, Any]] = {
         "max_iter": 20000,
         "raise_error": False,
     },
-    "proxqp": {"eps_abs": 1e-10, "eps_rel": 0.0},
+    # ProxQP runs through wbc.qp.proxqp_backend (its PROXQP_SETTINGS apply).
 }
+
+
+def _dispatch(
+    qp: qpsolvers.Problem, name: str, initvals: np.ndarray | None, kwargs: dict[str, Any]
+) -> qpsolvers.Solution:
+    """ProxQP through :mod:`wbc.qp.proxqp_backend`; every other solver through qpsolvers."""
+    if name == "proxqp" and isinstance(qp.P, np.ndarray):
+        return solve_proxqp(qp, initvals, **kwargs)
+    return qpsolvers.solve_problem(qp, name, initvals=initvals, **kwargs)
 
 
 @dataclass(frozen=True)
@@ -271,15 +281,23 @@ def solve_qp(
     build_time = time.perf_counter() - t0
     kwargs = {**DEFAULT_SETTINGS.get(name, {}), **settings}
     try:
-        result = qpsolvers.solve_problem(qp, name, initvals=initvals, **kwargs)
+        result = _dispatch(qp, name, initvals, kwargs)
     except ProblemError as e:
         hint = "; give the assembler a regularization > 0" if "definite" in str(e) else ""
         raise SolverError(f"{name} cannot take this problem: {e}{hint}") from e
-    except (ParamError, TypeError) as e:
+    except (ParamError, TypeError, AttributeError) as e:
         raise SolverError(f"{name}: invalid settings {sorted(kwargs)}: {e}") from e
     except (QPError, ValueError) as e:
         raise SolverError(f"{name} failed: {e}") from e
 
+    if initvals is not None and not result.found:
+        # A warm start far from the new optimum (a contact change) can make ProxQP stop with
+        # PRIMAL_INFEASIBLE on a feasible problem (seen in the wrench QP after a touchdown):
+        # retry once from a cold start before giving up.
+        try:
+            result = _dispatch(qp, name, None, kwargs)
+        except (ProblemError, ParamError, TypeError, QPError, ValueError, AttributeError) as e:
+            raise SolverError(f"{name} failed on the cold retry: {e}") from e
     status, iterations = _status_and_iterations(name, result)
     x = result.x
     has_x = x is not None and x.shape == (problem.n,) and bool(np.all(np.isfinite(x)))

@@ -1,0 +1,43 @@
+"""Desired sole accelerations of a tick from the contact plan: stance feet held, swing foot tracked.
+
+Used by the strategies that map contact wrenches to torques through the exact inverse dynamics
+(:func:`~wbc.distribution.contact_dynamics.torques_for_contact_wrenches`): every foot gets a
+desired classical sole acceleration (6,), LOCAL_WORLD_ALIGNED —
+
+* a stance foot: a PD pull back to its anchor (its position at the last touchdown) at rest, flat
+  at its current yaw, so the term only corrects drift;
+* the swing foot: the swing trajectory's acceleration plus PD tracking
+  (:func:`~wbc.distribution.swing_control.foot_acceleration`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wbc.control.stepping import ContactPlan
+from wbc.distribution.swing_control import FootGains, foot_acceleration
+from wbc.model.robot_model import RobotModel
+
+__all__ = ["desired_foot_accelerations"]
+
+
+def desired_foot_accelerations(
+    model: RobotModel, contacts: ContactPlan, hold_gains: FootGains, swing_gains: FootGains
+) -> np.ndarray:
+    """Desired sole accelerations (n_feet, 6) [m/s², rad/s²] (see module docstring)."""
+    n = len(contacts.stance)
+    accelerations = np.zeros((n, 6))
+    zero = np.zeros(3)
+    for i, on in enumerate(contacts.stance):
+        placement = model.sole_placements_world[i]
+        rotation = placement.rotation
+        yaw = float(np.arctan2(rotation[1, 0], rotation[0, 0]))
+        if on:
+            anchor = contacts.anchors[i] if contacts.anchors is not None else placement.translation
+            accelerations[i] = foot_acceleration(model, i, anchor, zero, zero, yaw, hold_gains)
+        elif contacts.swing is not None and contacts.swing.foot == i:
+            sw = contacts.swing
+            accelerations[i] = foot_acceleration(
+                model, i, sw.position, sw.velocity, sw.acceleration, sw.yaw, swing_gains
+            )
+    return accelerations

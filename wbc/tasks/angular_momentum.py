@@ -1,0 +1,74 @@
+"""AngularMomentumTask: damp the centroidal angular momentum toward a reference.
+
+With :math:`A_G` the centroidal momentum matrix (rows 3:6: angular momentum about the COM, world
+axes) and :math:`L = A_{G,ang} v` [kg m²/s],
+
+.. math::
+   A_{G,ang}\\dot v + \\dot A_{G,ang} v = \\dot L^d, \\qquad
+   \\dot L^d = \\dot L^{ff} - K_L (L - L^d)
+
+(3 rows [N m]; :math:`K_L` [1/s] diagonal). The task quantity is a momentum, not a function of
+q alone, so its "Jacobian" is :math:`A_{G,ang}(q)` with :math:`L = A_{G,ang}(q) v` and its drift
+:math:`\\dot A_{G,ang} v` is the rate of L at :math:`\\dot v = 0`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from wbc.model.robot_model import RobotModel
+from wbc.qp.layout import VariableLayout
+from wbc.tasks.base import AccelerationTask, vector_parameter
+
+__all__ = ["AngularMomentumTask"]
+
+
+class AngularMomentumTask(AccelerationTask):
+    """Centroidal angular momentum rate task, 3 rows (world axes) [N m].
+
+    Args:
+        layout: decision-vector layout (uses ``dv``).
+        weight: weight [1/(N m)²], scalar or per axis.
+        gain: damping :math:`K_L` [1/s], scalar or per axis, >= 0.
+        priority: hierarchy level.
+        name: label.
+
+    Attributes:
+        momentum: L at the last update (3,) [kg m²/s].
+    """
+
+    def __init__(
+        self,
+        layout: VariableLayout,
+        weight: ArrayLike = 1.0,
+        gain: ArrayLike = 10.0,
+        priority: int = 1,
+        name: str = "angular_momentum",
+    ) -> None:
+        super().__init__(layout, 3, weight, priority, name)
+        self.gain = np.zeros(3)
+        self.set_gain(gain)
+        self.momentum_ref = np.zeros(3)
+        self.rate_ff = np.zeros(3)
+        self.momentum = np.zeros(3)
+
+    def set_gain(self, gain: ArrayLike) -> None:
+        """Damping :math:`K_L` [1/s], scalar or per axis (3,), >= 0."""
+        self.gain[:] = vector_parameter(gain, 3, f"{self.name}: gain", nonnegative=True)
+
+    def set_reference(self, momentum: ArrayLike = 0.0, rate: ArrayLike = 0.0) -> None:
+        """Reference angular momentum about the COM, world axes.
+
+        Args:
+            momentum: :math:`L^d` (3,) [kg m²/s].
+            rate: feed-forward :math:`\\dot L^{ff}` (3,) [N m].
+        """
+        self.momentum_ref[:] = vector_parameter(momentum, 3, f"{self.name}: momentum")
+        self.rate_ff[:] = vector_parameter(rate, 3, f"{self.name}: rate")
+
+    def _compute(self, model: RobotModel) -> None:
+        self.jacobian[:] = model.A_G[3:]
+        self.drift[:] = model.A_G_drift[3:]
+        np.dot(self.jacobian, model.v, out=self.momentum)
+        self.desired[:] = self.rate_ff - self.gain * (self.momentum - self.momentum_ref)

@@ -1,0 +1,217 @@
+"""Task: one weighted least-squares term of the whole-body QP, filled in place each tick.
+
+A task owns a preallocated :class:`~wbc.qp.records.Objective` with a fixed row count m over the
+full decision vector x (n,) of a :class:`~wbc.qp.layout.VariableLayout`, and adds to the QP
+
+.. math:: \\tfrac12 \\lVert \\mathrm{diag}(\\sqrt{w})\\,(A x - b) \\rVert^2 .
+
+A task on the joint accelerations (an :class:`AccelerationTask`) has the residual form
+
+.. math::
+   A_{[:, \\dot v]} = J, \\qquad b = a^d - \\dot J v, \\qquad
+   A x - b = J \\dot v + \\dot J v - a^d = \\ddot e - a^d
+
+with :math:`J` (m, nv) the Jacobian of its task quantity e(q), :math:`\\dot J v` (m,) its drift
+(task acceleration at :math:`\\dot v = 0`) and :math:`a^d` (m,) the desired task acceleration
+(a feed-forward term plus a PD law on the task error, each task documents its own).
+
+An inactive task keeps its shape: its rows are zeroed (0 = 0) and :meth:`Task.update` leaves
+them so until :meth:`Task.set_active` turns it back on.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from wbc.exceptions import WbcError
+from wbc.model.robot_model import RobotModel
+from wbc.qp.layout import VariableLayout
+from wbc.qp.records import Objective
+
+__all__ = ["AccelerationTask", "Task", "block_size", "count_feet", "vector_parameter"]
+
+
+def vector_parameter(
+    value: ArrayLike, size: int, name: str, *, nonnegative: bool = False
+) -> np.ndarray:
+    """A scalar or a length-``size`` sequence as a finite float vector (size,).
+
+    Raises:
+        WbcError: wrong length, a non-finite entry, or a negative one when ``nonnegative``.
+    """
+    array = np.asarray(value, dtype=float)
+    if array.ndim == 0:
+        array = np.full(size, float(array))
+    elif array.shape != (size,):
+        raise WbcError(f"{name}: expected a scalar or {size} values, got shape {array.shape}")
+    else:
+        array = array.copy()
+    if not np.all(np.isfinite(array)):
+        raise WbcError(f"{name}: values must be finite, got {array}")
+    if nonnegative and np.any(array < 0.0):
+        raise WbcError(f"{name}: values must be >= 0, got {array}")
+    return array
+
+
+def block_size(layout: VariableLayout, name: str) -> int:
+    """Size of block ``name`` of ``layout`` (WbcError listing the blocks when it is absent)."""
+    block = layout.slice(name)
+    return block.stop - block.start
+
+
+def count_feet(layout: VariableLayout) -> int:
+    """Number of consecutive wrench blocks ``w0``, ``w1``, … in ``layout``."""
+    n = 0
+    while f"w{n}" in layout:
+        n += 1
+    return n
+
+
+class Task(ABC):
+    """A weighted residual over the decision vector, rebuilt from the model each tick.
+
+    Args:
+        layout: decision-vector layout.
+        rows: number of residual rows m (fixed for the task's life).
+        weight: task weight [-], a scalar or one per row, all >= 0.
+        priority: level in a strict hierarchy (0 = most important), >= 0.
+        name: label for diagnostics.
+
+    Attributes:
+        objective: the preallocated record the assembler reads (A (m, n), b (m,), weight (m,)).
+        layout: the layout it was built for.
+    """
+
+    def __init__(
+        self,
+        layout: VariableLayout,
+        rows: int,
+        weight: ArrayLike = 1.0,
+        priority: int = 1,
+        name: str = "task",
+    ) -> None:
+        if isinstance(priority, bool) or not isinstance(priority, int | np.integer):
+            raise WbcError(f"task {name!r}: priority must be an integer, got {priority!r}")
+        if priority < 0:
+            raise WbcError(f"task {name!r}: priority must be >= 0, got {priority}")
+        if rows <= 0:
+            raise WbcError(f"task {name!r}: row count must be > 0, got {rows}")
+        self.layout = layout
+        self.objective = Objective.zeros(name, rows, layout.size, 0.0, int(priority))
+        self._active = True
+        self.set_weight(weight)
+
+    @property
+    def name(self) -> str:
+        """Label of the task (the objective's name)."""
+        return self.objective.name
+
+    @property
+    def rows(self) -> int:
+        """Row count m."""
+        return self.objective.rows
+
+    @property
+    def weight(self) -> np.ndarray:
+        """Per-row weight (m,) [-] (the objective's array, not a copy)."""
+        return self.objective.weight
+
+    @property
+    def priority(self) -> int:
+        """Level in a strict hierarchy (0 = most important)."""
+        return self.objective.priority
+
+    @property
+    def active(self) -> bool:
+        """Whether :meth:`update` fills the rows."""
+        return self._active
+
+    def set_weight(self, weight: ArrayLike) -> None:
+        """Set the weight [-]: a scalar or one value per row, all >= 0."""
+        self.objective.weight[:] = vector_parameter(
+            weight, self.rows, f"task {self.name!r} weight", nonnegative=True
+        )
+
+    def set_active(self, active: bool) -> None:
+        """Turn the task on or off; off zeroes its rows (0 = 0), the shape stays."""
+        self._active = bool(active)
+        if not self._active:
+            self.objective.A[:] = 0.0
+            self.objective.b[:] = 0.0
+
+    def update(self, model: RobotModel) -> Objective:
+        """Fill A and b in place from the updated model and the current reference.
+
+        Args:
+            model: robot model after :meth:`RobotModel.update` at this tick's state.
+
+        Returns:
+            The task's own :attr:`objective` (same arrays every tick).
+        """
+        if self._active:
+            self._fill(model)
+        return self.objective
+
+    @abstractmethod
+    def _fill(self, model: RobotModel) -> None:
+        """Write this tick's A (only the task's own columns) and b."""
+
+    def __repr__(self) -> str:
+        state = "" if self._active else ", inactive"
+        return f"{type(self).__name__}({self.name!r}, rows={self.rows}{state})"
+
+
+class AccelerationTask(Task):
+    """A task on the joint accelerations: :math:`J\\dot v + \\dot J v = a^d` (see module doc).
+
+    A concrete task implements :meth:`_compute`, which writes :attr:`jacobian`, :attr:`drift` and
+    :attr:`desired`; the rows can be scaled by a constant (:attr:`row_scale`, e.g. a mass).
+
+    Attributes:
+        jacobian: J (m, nv), valid after :meth:`update`.
+        drift: :math:`\\dot J v` (m,), valid after :meth:`update`.
+        desired: desired task acceleration :math:`a^d` (m,), valid after :meth:`update`.
+        row_scale: constant factor applied to the rows of A and b [-].
+    """
+
+    def __init__(
+        self,
+        layout: VariableLayout,
+        rows: int,
+        weight: ArrayLike = 1.0,
+        priority: int = 1,
+        name: str = "task",
+    ) -> None:
+        super().__init__(layout, rows, weight, priority, name)
+        self._dv = layout.slice("dv")
+        self._nv = self._dv.stop - self._dv.start
+        self.jacobian = np.zeros((rows, self._nv))  # (m, nv)
+        self.drift = np.zeros(rows)  # (m,)
+        self.desired = np.zeros(rows)  # (m,)
+        self.row_scale = 1.0
+
+    def _fill(self, model: RobotModel) -> None:
+        if model.nv != self._nv:
+            raise WbcError(
+                f"task {self.name!r}: layout block 'dv' has {self._nv} entries, "
+                f"the robot model has nv = {model.nv}"
+            )
+        self._compute(model)
+        A, b = self.objective.A, self.objective.b
+        np.subtract(self.desired, self.drift, out=b)
+        if self.row_scale == 1.0:
+            A[:, self._dv] = self.jacobian
+        else:
+            np.multiply(self.jacobian, self.row_scale, out=A[:, self._dv])
+            b *= self.row_scale
+
+    def task_acceleration(self, dv: np.ndarray) -> np.ndarray:
+        """Task acceleration :math:`J\\dot v + \\dot J v` (m,) for joint accelerations dv (nv,)."""
+        return self.jacobian @ dv + self.drift
+
+    @abstractmethod
+    def _compute(self, model: RobotModel) -> None:
+        """Write :attr:`jacobian`, :attr:`drift` and :attr:`desired` for this tick."""

@@ -1,0 +1,159 @@
+"""BaseOrientationTask: PD on the orientation of the floating base (trunk, pelvis).
+
+Angular acceleration of the base frame, world axes (3 rows [rad/s²]):
+
+.. math::
+   J_{base,ang}\\dot v + \\dot J_{base,ang} v = \\dot\\omega^d, \\qquad
+   \\dot\\omega^d = \\dot\\omega^{ff} + K_p\\, e_R + K_d (\\omega^d - \\omega),
+
+with R the base rotation (base to world), ω its angular velocity (world axes) and the rotation
+error, a rotation vector in world axes (:math:`R^d = \\exp([e_R]_\\times) R`),
+
+.. math:: e_R = \\log(R^d R^T) \\quad [rad]
+
+(the convention of :mod:`wbc.distribution.swing_control`). The reference is
+
+- a given rotation :math:`R^d`, or
+- upright at a given yaw ψ: :math:`R^d = R_z(ψ)`, or
+- by default upright keeping the current heading: the smallest rotation that takes the base z
+  axis :math:`z_b` to the world z axis, :math:`e_R = \\operatorname{atan2}(\\lVert z_b \\times
+  e_z\\rVert, z_b \\cdot e_z)\\, \\frac{z_b \\times e_z}{\\lVert z_b \\times e_z\\rVert}`, which
+  has no vertical component: the task corrects tilt only (and damps every angular rate).
+
+For a free-flyer root :math:`\\omega = R\\,v_{3:6}`, so :math:`J_{base,ang} = [0\\;R\\;0]` and the
+drift is 0; the task still reads both from :class:`~wbc.model.robot_model.RobotModel`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+
+from wbc.exceptions import WbcError
+from wbc.model.robot_model import RobotModel
+from wbc.qp.layout import VariableLayout
+from wbc.tasks.base import AccelerationTask, vector_parameter
+
+__all__ = ["BaseOrientationTask", "rotation_z", "tilt_error"]
+
+
+def rotation_z(yaw: float) -> np.ndarray:
+    """:math:`R_z(ψ)` (3, 3) for a yaw ψ [rad]."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def tilt_error(rotation: np.ndarray) -> np.ndarray:
+    """Rotation vector (3,) [rad], world axes, of the smallest rotation making R upright.
+
+    Upside down (:math:`z_b = -e_z`) the axis is ambiguous; the world x axis is used.
+    """
+    z_b = rotation[:, 2]
+    axis = np.array([z_b[1], -z_b[0], 0.0])  # z_b × e_z
+    sin_angle = float(np.hypot(axis[0], axis[1]))
+    cos_angle = float(z_b[2])
+    if sin_angle < 1e-12:
+        return np.zeros(3) if cos_angle > 0.0 else np.array([np.pi, 0.0, 0.0])
+    return (np.arctan2(sin_angle, cos_angle) / sin_angle) * axis
+
+
+class BaseOrientationTask(AccelerationTask):
+    """Base orientation PD, 3 rows of base angular acceleration (world axes) [rad/s²].
+
+    Args:
+        layout: decision-vector layout (uses ``dv``).
+        weight: weight [-], scalar or per axis.
+        kp: orientation gain [1/s²], scalar or per axis, >= 0.
+        kd: angular velocity gain [1/s], scalar or per axis, >= 0.
+        priority: hierarchy level.
+        name: label.
+
+    Attributes:
+        error: rotation error :math:`e_R` at the last update (3,) [rad].
+    """
+
+    def __init__(
+        self,
+        layout: VariableLayout,
+        weight: ArrayLike = 1.0,
+        kp: ArrayLike = 100.0,
+        kd: ArrayLike = 20.0,
+        priority: int = 1,
+        name: str = "base_orientation",
+    ) -> None:
+        super().__init__(layout, 3, weight, priority, name)
+        self.kp = np.zeros(3)
+        self.kd = np.zeros(3)
+        self.set_gains(kp, kd)
+        self.rotation_ref: np.ndarray | None = None  # None: upright, current heading
+        self.angular_velocity_ref = np.zeros(3)
+        self.angular_acceleration_ff = np.zeros(3)
+        self.error = np.zeros(3)
+        self._frame_rotation: np.ndarray | None = None  # base body frame in its joint frame
+
+    def set_gains(self, kp: ArrayLike, kd: ArrayLike) -> None:
+        """PD gains: kp [1/s²], kd [1/s], scalars or per axis (3,), >= 0."""
+        self.kp[:] = vector_parameter(kp, 3, f"{self.name}: kp", nonnegative=True)
+        self.kd[:] = vector_parameter(kd, 3, f"{self.name}: kd", nonnegative=True)
+
+    def set_target(
+        self,
+        rotation: ArrayLike | None = None,
+        yaw: float | None = None,
+        angular_velocity: ArrayLike = 0.0,
+        angular_acceleration: ArrayLike = 0.0,
+    ) -> None:
+        """Reference orientation (see the module docstring); give at most one of rotation, yaw.
+
+        Args:
+            rotation: :math:`R^d` (3, 3), base to world.
+            yaw: upright at this yaw ψ [rad].
+            angular_velocity: :math:`\\omega^d` (3,) [rad/s], world axes.
+            angular_acceleration: feed-forward :math:`\\dot\\omega^{ff}` (3,) [rad/s²].
+
+        Raises:
+            WbcError: both rotation and yaw given, or rotation not a rotation matrix.
+        """
+        if rotation is not None and yaw is not None:
+            raise WbcError(f"{self.name}: give a rotation or a yaw, not both")
+        if rotation is not None:
+            R = np.asarray(rotation, dtype=float)
+            if R.shape != (3, 3) or not np.allclose(R.T @ R, np.eye(3), atol=1e-9):
+                raise WbcError(f"{self.name}: rotation must be a (3, 3) rotation matrix")
+            if np.linalg.det(R) <= 0.0:
+                raise WbcError(f"{self.name}: rotation has determinant <= 0")
+            self.rotation_ref = R.copy()
+        elif yaw is not None:
+            self.rotation_ref = rotation_z(float(yaw))
+        else:
+            self.rotation_ref = None
+        self.angular_velocity_ref[:] = vector_parameter(
+            angular_velocity, 3, f"{self.name}: angular_velocity"
+        )
+        self.angular_acceleration_ff[:] = vector_parameter(
+            angular_acceleration, 3, f"{self.name}: angular_acceleration"
+        )
+
+    def base_frame_rotation(self, model: RobotModel) -> np.ndarray:
+        """Rotation (3, 3) of the base body frame, body to world."""
+        if self._frame_rotation is None:
+            frame = model.model.frames[model.base_frame_id]
+            if frame.parentJoint != 1:
+                raise WbcError(f"{self.name}: base frame {frame.name!r} is not on the root joint")
+            self._frame_rotation = frame.placement.rotation.copy()
+        return model.base_rotation @ self._frame_rotation
+
+    def _compute(self, model: RobotModel) -> None:
+        R = self.base_frame_rotation(model)
+        if self.rotation_ref is None:
+            self.error[:] = tilt_error(R)
+        else:
+            self.error[:] = pin.log3(self.rotation_ref @ R.T)
+        self.jacobian[:] = model.J_base[3:]
+        self.drift[:] = model.base_drift[3:]
+        self.desired[:] = (
+            self.angular_acceleration_ff
+            + self.kp * self.error
+            + self.kd * (self.angular_velocity_ref - model.base_omega_world)
+        )

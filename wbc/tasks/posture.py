@@ -1,0 +1,104 @@
+"""PostureTask: actuated joints toward a reference posture.
+
+.. math::
+   S \\dot v = \\dot v_j^d, \\qquad
+   \\dot v_j^d = \\ddot q^{ff} + K_p (q^{ref} - q_j) + K_d (v^{ref} - v_j)
+
+(one row per actuated joint, controller order [rad/s²]; S (nj, nv) selects the actuated
+velocities, so the Jacobian is constant and the drift is 0). :math:`K_p` [1/s²], :math:`K_d`
+[1/s] per joint. Used with a low weight it fills the null space of the other tasks.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from wbc.exceptions import WbcError
+from wbc.model.robot_model import RobotModel
+from wbc.qp.layout import VariableLayout
+from wbc.tasks.base import AccelerationTask, block_size, vector_parameter
+
+__all__ = ["PostureTask"]
+
+
+class PostureTask(AccelerationTask):
+    """Joint-space PD on the actuated joints, nj rows (nj = size of the layout's ``tau``).
+
+    Args:
+        layout: decision-vector layout (uses ``dv``; ``tau`` gives the joint count).
+        weight: weight [-], scalar or per joint.
+        kp: position gain [1/s²], scalar or per joint, >= 0.
+        kd: velocity gain [1/s], scalar or per joint, >= 0.
+        priority: hierarchy level.
+        name: label.
+
+    Until :meth:`set_reference` is called the reference posture is the joint configuration at
+    the first :meth:`update` (hold), with zero reference velocity and acceleration.
+    """
+
+    def __init__(
+        self,
+        layout: VariableLayout,
+        weight: ArrayLike = 1.0,
+        kp: ArrayLike = 100.0,
+        kd: ArrayLike = 20.0,
+        priority: int = 1,
+        name: str = "posture",
+    ) -> None:
+        nj = block_size(layout, "tau")
+        super().__init__(layout, nj, weight, priority, name)
+        self.n_joints = nj
+        self.kp = np.zeros(nj)
+        self.kd = np.zeros(nj)
+        self.set_gains(kp, kd)
+        self.positions_ref = np.zeros(nj)
+        self.velocities_ref = np.zeros(nj)
+        self.accelerations_ff = np.zeros(nj)
+        self._hold_current = True
+        self._selection_ready = False
+
+    def set_gains(self, kp: ArrayLike, kd: ArrayLike) -> None:
+        """PD gains: kp [1/s²], kd [1/s], scalars or per joint (nj,), >= 0."""
+        self.kp[:] = vector_parameter(kp, self.n_joints, f"{self.name}: kp", nonnegative=True)
+        self.kd[:] = vector_parameter(kd, self.n_joints, f"{self.name}: kd", nonnegative=True)
+
+    def set_reference(
+        self,
+        positions: ArrayLike,
+        velocities: ArrayLike = 0.0,
+        accelerations: ArrayLike = 0.0,
+    ) -> None:
+        """Reference joint trajectory, controller joint order.
+
+        Args:
+            positions: :math:`q^{ref}` (nj,) [rad].
+            velocities: :math:`v^{ref}` (nj,) [rad/s].
+            accelerations: feed-forward :math:`\\ddot q^{ff}` (nj,) [rad/s²].
+        """
+        n = self.n_joints
+        self.positions_ref[:] = vector_parameter(positions, n, f"{self.name}: positions")
+        self.velocities_ref[:] = vector_parameter(velocities, n, f"{self.name}: velocities")
+        self.accelerations_ff[:] = vector_parameter(accelerations, n, f"{self.name}: accelerations")
+        self._hold_current = False
+
+    def _compute(self, model: RobotModel) -> None:
+        joints_v = model.actuated_v
+        if len(joints_v) != self.n_joints:
+            raise WbcError(
+                f"{self.name}: layout block 'tau' has {self.n_joints} entries, "
+                f"the robot {len(joints_v)} actuated joints"
+            )
+        if not self._selection_ready:
+            self.jacobian[:] = 0.0
+            self.jacobian[np.arange(self.n_joints), joints_v] = 1.0
+            self._selection_ready = True
+        q_j = model.q[model.actuated_q]
+        if self._hold_current:
+            self.positions_ref[:] = q_j
+            self._hold_current = False
+        self.desired[:] = (
+            self.accelerations_ff
+            + self.kp * (self.positions_ref - q_j)
+            + self.kd * (self.velocities_ref - model.v[joints_v])
+        )

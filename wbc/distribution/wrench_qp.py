@@ -1,0 +1,200 @@
+"""``wrench_qp``: a small QP distributes the ICP layer's W_act over the feet under their cones.
+
+Decision vector: the two foot wrenches :math:`x = [w_0, w_1]` (12,), each (force, moment about
+the sole origin :math:`o_i`), world axes. The wrench of foot i about the COM c is
+:math:`G_i w_i` with
+
+.. math:: G_i = \\begin{bmatrix} I & 0 \\\\ [o_i - c]_\\times & I \\end{bmatrix}
+
+and the QP is
+
+.. math::
+   \\min_x \\; \\tfrac12 \\lVert \\sum_i G_i w_i - W_{act} \\rVert^2_{W}
+   + \\tfrac{w_\\alpha}{2} \\big( f_{z,0} - \\alpha_0 (f_{z,0} + f_{z,1}) \\big)^2
+   + \\tfrac{\\epsilon}{2} \\lVert x - x_\\alpha \\rVert^2
+   \\quad \\text{s.t.} \\quad w_i \\in \\mathcal{C}_i
+
+with :math:`\\mathcal{C}_i` each stance foot's contact wrench cone
+(:class:`~wbc.constraints.contact_wrench_cone.ContactWrenchCone`: minimum normal force, COP in
+the sole, friction pyramid, yaw moment) and a swing foot's wrench bounded to zero, its cone rows
+relaxed, so the QP's shape never changes. (Pinning it through the cone with
+:math:`f_{max} = 0` instead made ProxQP report the problem primal infeasible.)
+
+The paper's α (eq. 16–18, §4.2) is a soft target on the vertical-force ratio, and the
+regularisation pulls toward the α-split of eq. (19) for the forces,
+:math:`x_\\alpha = [\\alpha_i F_{act}, 0]`, not toward zero (a pull to zero biases the total;
+the weight is small so that it only picks among the splits that realise W_act: at 1e-3 the α
+target outweighed a 3 N / 3.5 N m miss of W_act, the realised COP stayed 8 mm short of the
+desired one and the paper's push 2 ended in a step). The split of the moments is the QP's to
+choose, which is what lets each foot's COP stay inside its own sole (the issue that forced
+``alpha_split`` to re-derive the foot COPs from eq. 1).
+
+Torques: the same exact inverse-dynamics map as ``alpha_split``
+(:func:`~wbc.distribution.contact_dynamics.torques_for_contact_wrenches`), then limited to the
+motors' torque limits (a map, not a QP over τ: the limits are enforced by clipping, counted in
+:attr:`WrenchQp.clipped_ticks`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from wbc.balance.layer import BalanceOutput
+from wbc.constraints.contact_wrench_cone import ContactWrenchCone
+from wbc.control.stepping import ContactPlan, Phase
+from wbc.distribution.contact_dynamics import torques_for_contact_wrenches
+from wbc.distribution.foot_motion import desired_foot_accelerations
+from wbc.distribution.strategy import StrategyResult
+from wbc.distribution.swing_control import FootGains
+from wbc.model.robot_model import RobotModel
+from wbc.qp.layout import VariableLayout
+from wbc.qp.problem import QpAssembler
+from wbc.qp.records import Objective
+from wbc.qp.solve import Solution, resolve_solver, solve_qp
+
+__all__ = ["ConeParams", "WrenchQp", "stance_min_force", "wrench_about_point_matrix"]
+
+
+def wrench_about_point_matrix(origin: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """G (6, 6): a wrench about ``origin`` expressed about ``point`` (same axes).
+
+    .. math:: (f, m_p) = (f,\\; m_o + (o - p) \\times f)
+    """
+    G = np.eye(6)
+    r = np.asarray(origin, float) - np.asarray(point, float)
+    G[3:, :3] = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+    return G
+
+
+@dataclass(frozen=True)
+class ConeParams:
+    """Contact wrench cone of each foot.
+
+    Attributes:
+        mu: friction coefficient [-] (> 0).
+        n_facets: facets of the friction pyramid (>= 3), an inner approximation.
+        f_min: minimum normal force of a stance foot [N].
+        yaw_moment: bound the yaw moment (Caron et al. 2015) or leave it free.
+        min_share: in double support (outside a step's weight shift) each foot carries at least
+            this fraction of the weight, as in ``alpha_split``: with 5 N on it, the unloaded
+            foot of a wide stance slid and the robot stepped again and fell.
+        cop_margin: the COP rows use the sole shrunk by this much on every side [m]. With the
+            full sole the QP put both feet's COPs on their front edges during the paper's push
+            2; MuJoCo's feet then tipped a little and the measured COP fell 1–2 cm short of the
+            commanded one (``alpha_split`` keeps the same 1 cm, the layer's ``cop_margin``).
+    """
+
+    mu: float = 0.7
+    n_facets: int = 4
+    f_min: float = 5.0
+    yaw_moment: bool = True
+    cop_margin: float = 0.01
+    min_share: float = 0.1
+
+
+def stance_min_force(cone: ConeParams, model: RobotModel, contacts: ContactPlan) -> float:
+    """Minimum normal force of a stance foot this tick [N] (see :attr:`ConeParams.min_share`)."""
+    if all(contacts.stance) and contacts.phase is Phase.DOUBLE_SUPPORT:
+        return max(cone.f_min, cone.min_share * model.mass * 9.81)
+    return cone.f_min
+
+
+@dataclass
+class WrenchQp:
+    """The wrench-distribution QP strategy (see module docstring).
+
+    Attributes:
+        model: the controller's robot model (sizes the QP once).
+        solver: QP solver name (any that qpsolvers has installed; ``proxsuite`` = ``proxqp``).
+        cone: contact wrench cone parameters.
+        wrench_weight: weight of the W_act tracking rows (force, moment) [-].
+        alpha_weight: weight of the α target on the vertical-force ratio [-].
+        regularization: weight of :math:`\\lVert x - x_\\alpha \\rVert^2` [-].
+        torque_scale: fraction of the model's torque limits the output is clipped to.
+        swing_gains, hold_gains: sole acceleration gains (as ``alpha_split``).
+    """
+
+    model: RobotModel
+    solver: str = "proxqp"
+    cone: ConeParams = field(default_factory=ConeParams)
+    wrench_weight: float = 1.0
+    alpha_weight: float = 1.0e-5
+    regularization: float = 1.0e-6
+    torque_scale: float = 1.0
+    swing_gains: FootGains = field(default_factory=FootGains)
+    hold_gains: FootGains = field(
+        default_factory=lambda: FootGains(kp=100.0, kd=20.0, kp_rot=100.0, kd_rot=20.0)
+    )
+    name: str = "wrench_qp"
+
+    def __post_init__(self) -> None:
+        self.solver = resolve_solver(self.solver)
+        n_feet = len(self.model.sole_frame_ids)
+        self.layout = VariableLayout([(f"w{i}", 6) for i in range(n_feet)])
+        n = self.layout.size
+        self.wrench = Objective.zeros("wrench", 6, n, self.wrench_weight)
+        self.alpha = Objective.zeros("alpha", 1, n, self.alpha_weight)
+        self.reg = Objective("wrench_regularization", np.eye(n), np.zeros(n), np.full(n, 0.0))
+        self.reg.weight[:] = self.regularization
+        hx, hy = self.model.robot.sole_half_size()
+        half = (hx - self.cone.cop_margin, hy - self.cone.cop_margin)
+        yaw = "caron" if self.cone.yaw_moment else "none"
+        self.cones = [
+            ContactWrenchCone(
+                self.layout, i, half, self.cone.mu, self.cone.n_facets, self.cone.f_min, yaw=yaw
+            )
+            for i in range(n_feet)
+        ]
+        self.assembler = QpAssembler(
+            self.layout,
+            objectives=[self.wrench, self.alpha, self.reg],
+            inequalities=[c.inequality for c in self.cones],
+        )
+        self.limits = self.torque_scale * self.model.robot.torque_limits()
+        self.last_solution: Solution | None = None
+        self.clipped_ticks = 0
+        self._x = np.zeros(n)
+
+    def compute(
+        self, model: RobotModel, balance: BalanceOutput, contacts: ContactPlan
+    ) -> StrategyResult:
+        """Joint torques (see module docstring)."""
+        com = model.com
+        for i, cone in enumerate(self.cones):
+            cone.update(model)
+            block = self.layout.wrench(i)
+            cone.set_active(contacts.stance[i])
+            cone.set_normal_force_bounds(stance_min_force(self.cone, model, contacts))
+            if contacts.stance[i]:
+                self.assembler.relax_bounds(f"w{i}")
+            else:
+                self.assembler.set_bounds(f"w{i}", 0.0, 0.0)  # a swing foot's wrench is zero
+            origin = model.sole_placements_world[i].translation
+            self.wrench.A[:, block] = wrench_about_point_matrix(origin, com)
+        self.wrench.b[:] = balance.w_act
+        alpha = np.where(contacts.stance, balance.alpha, 0.0)
+        for i, a in enumerate(alpha):
+            self.reg.b[self.layout.wrench(i)][:3] = a * balance.w_act[:3]
+        row = self.alpha.A[0]
+        row[:] = 0.0
+        if all(contacts.stance):
+            # f_z0 - α0 (f_z0 + f_z1) = (1 - α0) f_z0 - α0 f_z1
+            row[self.layout.wrench(0).start + 2] = 1.0 - alpha[0]
+            row[self.layout.wrench(1).start + 2] = -alpha[0]
+        solution = solve_qp(self.assembler.assemble(), self.solver, initvals=self._x)
+        self.last_solution = solution
+        self._x[:] = solution.x
+        wrenches = solution.x.reshape(-1, 6).copy()
+        accelerations = desired_foot_accelerations(
+            model, contacts, self.hold_gains, self.swing_gains
+        )
+        tau, _ = torques_for_contact_wrenches(model, contacts.stance, wrenches, accelerations)
+        clipped = np.clip(tau, -self.limits, self.limits)
+        if np.any(clipped != tau):
+            self.clipped_ticks += 1
+        fz = wrenches[:, 2]
+        total = float(fz.sum())
+        applied = fz / total if total > 0.0 else alpha
+        return StrategyResult(tau=clipped, wrench_feet_world=wrenches, alpha=applied)

@@ -112,6 +112,84 @@ def test_run_writes_log_pandas_reads(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert (log["fz_left"] + log["fz_right"]).mean() == pytest.approx(83.0 * 9.81, rel=0.01)
 
 
+WBC_QP = """\
+robot: exo12
+duration: 0.3
+controller:
+  type: balance
+  strategy: wbc_qp
+  tasks:
+    base_orientation: {frame: pelvis}
+  constraints:
+    contact_wrench_cone: {mu: 0.7}
+"""
+
+
+@pytest.mark.parametrize(
+    ("text", "needle", "expected"),
+    [
+        (
+            WBC_QP.replace("base_orientation:", "base_orient:"),
+            "base_orient:",
+            "controller.tasks.base_orient: 'base_orient' is not a task of strategy wbc_qp; "
+            "allowed tasks: com, cop, angular_momentum, base_orientation, posture,",
+        ),
+        (
+            WBC_QP.replace("mu: 0.7", "mu: 0"),
+            "mu:",
+            "controller.constraints.contact_wrench_cone.mu: expected a number > 0, got 0",
+        ),
+        (
+            WBC_QP.replace("strategy: wbc_qp", "strategy: alpha_split"),
+            "tasks:",
+            "controller.tasks: not used by strategy alpha_split; used by strategy: wrench_qp, "
+            "wbc_qp",
+        ),
+        (
+            WBC_QP.replace("  tasks:", "  solver: cplex\n  tasks:"),
+            "solver:",
+            "controller.solver: 'cplex' is not an installed QP solver; installed solvers: ",
+        ),
+    ],
+    ids=["unknown-task", "friction-not-positive", "tasks-for-alpha-split", "unknown-solver"],
+)
+def test_validate_task_stack_errors(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], text: str, needle: str, expected: str
+) -> None:
+    path = _write(tmp_path, text)
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert err.startswith(f"wbc: error: {path}:{_line_of(text, needle)}: {expected}")
+
+
+def test_run_unknown_frame_is_config_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    text = WBC_QP.replace("frame: pelvis", "frame: torso")
+    path = _write(tmp_path, text)
+    assert main(["validate", str(path)]) == 0  # frames need the robot model: checked by run
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    line = _line_of(text, "frame: torso")
+    assert f"{path}:{line}: controller.tasks.base_orientation.frame: 'torso' is not a frame" in err
+    assert "pelvis" in err and "left_sole" in err  # the model's frames are listed
+    assert not (tmp_path / "out").exists()  # nothing ran
+
+
+def test_validate_every_task_file_at_once() -> None:
+    names = {path.name for path in TASKS}
+    for robot in ("exo12", "talos_legs"):
+        for strategy in ("alpha_split", "wrench_qp", "wbc_qp"):
+            assert f"{robot}_{strategy}.yaml" in names
+    proc = _wbc("validate", *(str(path) for path in TASKS))
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == ""
+    lines = proc.stdout.strip().splitlines()
+    assert [line.split(": ok ")[0] for line in lines] == [str(path) for path in TASKS]
+
+
 def _wbc(*args: str, models_dir: Path | None = None) -> subprocess.CompletedProcess[str]:
     """Run ``python -m wbc ARGS`` in a subprocess (optionally with another models folder)."""
     env = dict(os.environ)

@@ -1,8 +1,9 @@
 """The YAML records and the library's parameter records they feed stay in step.
 
 The config layer does not import the numerical library (reading a scenario must stay cheap), so
-``IcpLayerConfig`` / ``SteppingConfig`` repeat the fields of ``BalanceParams`` / ``SteppingParams``.
-This test fails when a field or a default drifts between the two.
+``IcpLayerConfig`` / ``SteppingConfig`` repeat the fields of ``BalanceParams`` / ``SteppingParams``
+and ``wbc.config.task_stack.SOLVER_ALIASES`` repeats ``wbc.qp.solve.SOLVER_ALIASES``.
+These tests fail when a field, a default or an alias drifts between the two.
 """
 
 from __future__ import annotations
@@ -14,7 +15,9 @@ import pytest
 from wbc.balance.layer import BalanceParams
 from wbc.balance.step_planner import StepLimits
 from wbc.config.scenario import IcpLayerConfig, StepLimitsConfig, SteppingConfig
+from wbc.config.task_stack import DEFAULT_SOLVER, SOLVER_ALIASES
 from wbc.control.stepping import SteppingParams
+from wbc.qp.solve import SOLVER_ALIASES as LIBRARY_ALIASES
 
 
 @pytest.mark.parametrize(
@@ -40,3 +43,8 @@ def test_yaml_record_mirrors_params(record: type, params: type) -> None:
             assert value.model_dump() == dataclasses.asdict(expected), name
         else:
             assert value == expected, name
+
+
+def test_solver_aliases_mirror_the_solver_layer() -> None:
+    assert dict(SOLVER_ALIASES) == dict(LIBRARY_ALIASES)
+    assert DEFAULT_SOLVER not in SOLVER_ALIASES  # a qpsolvers name, not an alias

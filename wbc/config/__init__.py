@@ -7,6 +7,7 @@ file, the key path, the line and, where it applies, the allowed values::
 """
 
 from wbc.config.scenario import (
+    BalanceControllerConfig,
     ControlConfig,
     ControllerConfig,
     FallConfig,
@@ -18,6 +19,14 @@ from wbc.config.scenario import (
     known_robot_names,
     load_scenario,
 )
+from wbc.config.task_stack import (
+    ContactWrenchConeConfig,
+    WbcQpConstraintsConfig,
+    WbcQpTasksConfig,
+    WrenchQpConstraintsConfig,
+    WrenchQpTasksConfig,
+    check_frames,
+)
 from wbc.config.validation import config_value_error, validate
 from wbc.config.yaml_source import (
     ConfigSource,
@@ -28,7 +37,9 @@ from wbc.config.yaml_source import (
 )
 
 __all__ = [
+    "BalanceControllerConfig",
     "ConfigSource",
+    "ContactWrenchConeConfig",
     "ControlConfig",
     "ControllerConfig",
     "FallConfig",
@@ -38,6 +49,11 @@ __all__ = [
     "PushConfig",
     "Scenario",
     "StanceConfig",
+    "WbcQpConstraintsConfig",
+    "WbcQpTasksConfig",
+    "WrenchQpConstraintsConfig",
+    "WrenchQpTasksConfig",
+    "check_frames",
     "config_value_error",
     "format_key_path",
     "known_robot_names",

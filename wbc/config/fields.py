@@ -8,6 +8,9 @@ Floats must be finite. Constraints are attached with ``annotated_types`` so that
 
 :class:`KeyDiscriminator` selects the member of a tagged union of models (``controller: {type:
 joint_pd, ...}``) from a key of the mapping, with an optional default when the key is absent.
+
+:class:`Record` is the base of every section of a configuration file: frozen, unknown keys
+rejected.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from __future__ import annotations
 from typing import Annotated, Any
 
 from annotated_types import Ge, Gt, MinLen
-from pydantic import Field, Strict
+from pydantic import BaseModel, ConfigDict, Field, Strict
 
 __all__ = [
     "Bool",
@@ -23,8 +26,10 @@ __all__ = [
     "KeyDiscriminator",
     "Name",
     "NonNegativeFloat",
+    "NonNegativeInt",
     "PositiveFloat",
     "PositiveInt",
+    "Record",
     "Vector3",
 ]
 
@@ -40,6 +45,9 @@ NonNegativeFloat = Annotated[float, Strict(), Field(allow_inf_nan=False), Ge(0)]
 PositiveInt = Annotated[int, Strict(), Ge(1)]
 """An integer >= 1."""
 
+NonNegativeInt = Annotated[int, Strict(), Ge(0)]
+"""An integer >= 0."""
+
 Bool = Annotated[bool, Strict()]
 """``true`` or ``false``."""
 
@@ -48,6 +56,12 @@ Name = Annotated[str, Strict(), MinLen(1)]
 
 Vector3 = tuple[Float, Float, Float]
 """Three finite numbers, written as a YAML list ``[x, y, z]``."""
+
+
+class Record(BaseModel):
+    """Base of every section of a configuration file: frozen, unknown keys rejected."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
 
 
 class KeyDiscriminator:

@@ -14,8 +14,12 @@ A scenario is a YAML file (``tasks/<name>.yaml``) read by :func:`load_scenario` 
         start: 1.0
         duration: 0.15
 
+The ``balance`` controller (``controller: {type: balance, strategy: ...}``) also takes, for its
+QP strategies, a solver, a task stack and constraints: :mod:`wbc.config.task_stack`.
+
 Every mistake is reported as one line naming the file, key path and line. Checks that need the
-robot model (does ``pushes[0].body`` exist?) happen later, through ``scenario.source.error``.
+robot model (does ``pushes[0].body`` exist? ``controller.tasks.base_orientation.frame``?) happen
+later, through ``scenario.source.error`` (:func:`wbc.config.task_stack.check_frames`).
 """
 
 from __future__ import annotations
@@ -26,13 +30,12 @@ from typing import Annotated, Any, Literal
 
 from annotated_types import Ge, Gt, Le, Lt
 from pydantic import (
-    BaseModel,
-    ConfigDict,
     Discriminator,
     PrivateAttr,
     Strict,
     Tag,
     ValidationInfo,
+    ValidatorFunctionWrapHandler,
     field_validator,
     model_validator,
 )
@@ -45,7 +48,17 @@ from wbc.config.fields import (
     NonNegativeFloat,
     PositiveFloat,
     PositiveInt,
+    Record,
     Vector3,
+)
+from wbc.config.task_stack import (
+    ConstraintsConfig,
+    PriorityMode,
+    Strategy,
+    TaskStackConfig,
+    apply_strategy_rules,
+    resolve_solver,
+    validate_for_strategy,
 )
 from wbc.config.validation import config_value_error, validate
 from wbc.config.yaml_source import ConfigSource, load_yaml_mapping
@@ -91,10 +104,7 @@ def known_robot_names() -> tuple[str, ...]:
     return tuple(str(name) for name in names)
 
 
-class _Record(BaseModel):
-    """Base of every scenario section: frozen, unknown keys rejected."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True)
+_Record = Record  # base of every scenario section: frozen, unknown keys rejected
 
 
 class ControlConfig(_Record):
@@ -216,17 +226,58 @@ class SteppingConfig(_Record):
 class BalanceControllerConfig(_Record):
     """The paper's balance control: ICP layer, a distribution strategy, stepping.
 
+    ``solver``, ``priority``, ``tasks`` and ``constraints`` belong to the QP strategies (see
+    :mod:`wbc.config.task_stack`): a file that gives them to a strategy that does not take them
+    is an error, and a QP strategy gets their defaults when the file omits them, so
+    ``BalanceControllerConfig(strategy="wbc_qp").tasks`` is the default ``wbc_qp`` stack.
+
     Attributes:
         type: ``balance``.
-        strategy: distribution strategy (``alpha_split``: the paper's).
+        strategy: distribution strategy: ``alpha_split`` (the paper's), ``wrench_qp`` or
+            ``wbc_qp``.
+        solver: qpsolvers name of the QP solver (aliases resolved: ``proxsuite`` -> ``proxqp``);
+            ``"proxqp"`` by default for ``wrench_qp`` / ``wbc_qp``, ``None`` for ``alpha_split``.
+        priority: ``weighted`` (one QP) or ``strict`` (one QP per task priority level);
+            ``"weighted"`` by default for ``wbc_qp``, ``None`` for the other strategies.
         icp: ICP-layer parameters.
         stepping: stepping parameters.
+        tasks: :class:`~wbc.config.task_stack.WrenchQpTasksConfig` (``wrench_qp``),
+            :class:`~wbc.config.task_stack.WbcQpTasksConfig` (``wbc_qp``) or ``None``
+            (``alpha_split``).
+        constraints: :class:`~wbc.config.task_stack.WrenchQpConstraintsConfig`,
+            :class:`~wbc.config.task_stack.WbcQpConstraintsConfig` or ``None``, likewise.
     """
 
     type: Literal["balance"] = "balance"
-    strategy: Literal["alpha_split"] = "alpha_split"
+    strategy: Strategy = "alpha_split"
+    solver: Name | None = None
+    priority: PriorityMode | None = None
     icp: IcpLayerConfig = IcpLayerConfig()
     stepping: SteppingConfig = SteppingConfig()
+    tasks: TaskStackConfig | None = None
+    constraints: ConstraintsConfig | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _strategy_keys(cls, data: Any) -> Any:
+        """Reject keys the strategy does not take; fill the defaults of those it takes."""
+        return apply_strategy_rules(data)
+
+    @field_validator("solver")
+    @classmethod
+    def _check_solver(cls, value: str | None, info: ValidationInfo) -> str | None:
+        """Accept an installed qpsolvers solver (or the ``solvers`` validation context's)."""
+        if value is None:
+            return None
+        return resolve_solver(value, (info.context or {}).get("solvers"))
+
+    @field_validator("tasks", "constraints", mode="wrap")
+    @classmethod
+    def _by_strategy(
+        cls, value: Any, handler: ValidatorFunctionWrapHandler, info: ValidationInfo
+    ) -> Any:
+        """Validate the section as the records of the (already validated) strategy."""
+        return validate_for_strategy(value, handler, info.data.get("strategy"))
 
 
 ControllerConfig = Annotated[

@@ -94,6 +94,8 @@ class TaskSpec:
             damping [1/s]).
         kp_rot, kd_rot: rotational gains of the foot tasks [1/s², 1/s].
         hard: ``foot_contact`` only: an equality constraint instead of a weighted task.
+        frame: ``base_orientation`` only: the frame kept upright, any frame fixed to the root
+            body (None: the base body frame). Its angular Jacobian is the root joint's.
     """
 
     weight: float
@@ -103,6 +105,7 @@ class TaskSpec:
     kp_rot: float | None = None
     kd_rot: float | None = None
     hard: bool = False
+    frame: str | None = None
 
 
 def default_task_specs() -> dict[str, TaskSpec]:
@@ -127,12 +130,13 @@ class WbcQp:
 
     Attributes:
         model: the controller's robot model (sizes the QP once).
-        q_ref: the standing configuration (nq,): the posture task's reference.
+        q_ref: the standing joint positions (nj,), controller order: the posture reference.
         solver: QP solver name (any installed in qpsolvers; ``proxsuite`` = ``proxqp``).
         priority: ``weighted`` (one QP) or ``strict`` (one QP per level).
         tasks: per task name, its :class:`TaskSpec` (missing names take the defaults).
         cone: contact wrench cone of each foot.
-        torque_scale: fraction of the model's torque limits used as bounds (0, 1].
+        torque_scale: fraction of the model's torque limits used as bounds (0, 1], or None for
+            no torque bounds.
         joint_acceleration_limit: bound on the actuated joints' accelerations [rad/s²], or None.
     """
 
@@ -142,7 +146,7 @@ class WbcQp:
     priority: Literal["weighted", "strict"] = "weighted"
     tasks: Mapping[str, TaskSpec] = field(default_factory=default_task_specs)
     cone: ConeParams = field(default_factory=ConeParams)
-    torque_scale: float = 1.0
+    torque_scale: float | None = 1.0
     joint_acceleration_limit: float | None = None
     name: str = "wbc_qp"
 
@@ -172,10 +176,12 @@ class WbcQp:
         s = spec("angular_momentum")
         self.angular_momentum = AngularMomentumTask(layout, s.weight, s.kd, s.priority)
         s = spec("base_orientation")
-        self.base_orientation = BaseOrientationTask(layout, s.weight, s.kp, s.kd, s.priority)
+        self.base_orientation = BaseOrientationTask(
+            layout, s.weight, s.kp, s.kd, s.priority, frame=s.frame
+        )
         s = spec("posture")
         self.posture = PostureTask(layout, s.weight, s.kp, s.kd, s.priority)
-        self.posture.set_reference(np.asarray(self.q_ref)[model.actuated_q])
+        self.posture.set_reference(np.asarray(self.q_ref, float))
         s = spec("foot_contact")
         self.contact_hard = s.hard
         self.contacts = [
@@ -231,13 +237,18 @@ class WbcQp:
         self.assembler = QpAssembler(
             layout, objectives, equalities, [c.inequality for c in self.cones]
         )
-        self.torque_limits = TorqueLimits.from_robot(layout, model.robot, self.torque_scale)
+        self.torque_limits = (
+            TorqueLimits.from_robot(layout, model.robot, self.torque_scale)
+            if self.torque_scale is not None
+            else None
+        )
         self.acceleration_limits = (
             JointAccelerationLimits(layout, model.actuated_v, self.joint_acceleration_limit)
             if self.joint_acceleration_limit is not None
             else None
         )
-        self.torque_limits.fill(self.assembler.lb, self.assembler.ub)
+        if self.torque_limits is not None:
+            self.torque_limits.fill(self.assembler.lb, self.assembler.ub)
         if self.acceleration_limits is not None:
             self.acceleration_limits.fill(self.assembler.lb, self.assembler.ub)
         self._x = np.zeros(layout.size)
@@ -281,7 +292,6 @@ class WbcQp:
         self.wrench_reg.set_reference(reference)
         for task in self.all_tasks:
             task.update(model)
-        self.torque_limits.fill(self.assembler.lb, self.assembler.ub)
         if self.priority == "strict":
             solution: Solution | HierarchySolution = solve_assembler_hierarchy(
                 self.assembler, self.solver

@@ -91,7 +91,7 @@ class ConeParams:
     f_min: float = 5.0
     yaw_moment: bool = True
     cop_margin: float = 0.01
-    min_share: float = 0.1
+    min_share: float = 0.05
 
 
 def stance_min_force(cone: ConeParams, model: RobotModel, contacts: ContactPlan) -> float:
@@ -109,7 +109,12 @@ class WrenchQp:
         model: the controller's robot model (sizes the QP once).
         solver: QP solver name (any that qpsolvers has installed; ``proxsuite`` = ``proxqp``).
         cone: contact wrench cone parameters.
-        wrench_weight: weight of the W_act tracking rows (force, moment) [-].
+        wrench_weight: weight of the W_act force rows [-].
+        moment_weight: weight of the W_act moment rows [-], relative to the force rows [1/m²].
+            The force moves the ICP (:math:`\\ddot c = F/m`); the moment about the COM only
+            turns the trunk. When W_act cannot be met (a single support's trunk moment beyond
+            what one sole can give), equal weights made the QP bend the force by 68 N to win
+            moment, and the ICP ran 5 cm past the step plan; 0.01 keeps the force.
         alpha_weight: weight of the α target on the vertical-force ratio [-].
         regularization: weight of :math:`\\lVert x - x_\\alpha \\rVert^2` [-].
         torque_scale: fraction of the model's torque limits the output is clipped to.
@@ -120,6 +125,7 @@ class WrenchQp:
     solver: str = "proxqp"
     cone: ConeParams = field(default_factory=ConeParams)
     wrench_weight: float = 1.0
+    moment_weight: float = 0.01
     alpha_weight: float = 1.0e-5
     regularization: float = 1.0e-6
     torque_scale: float = 1.0
@@ -135,6 +141,7 @@ class WrenchQp:
         self.layout = VariableLayout([(f"w{i}", 6) for i in range(n_feet)])
         n = self.layout.size
         self.wrench = Objective.zeros("wrench", 6, n, self.wrench_weight)
+        self.wrench.weight[3:] = self.wrench_weight * self.moment_weight
         self.alpha = Objective.zeros("alpha", 1, n, self.alpha_weight)
         self.reg = Objective("wrench_regularization", np.eye(n), np.zeros(n), np.full(n, 0.0))
         self.reg.weight[:] = self.regularization

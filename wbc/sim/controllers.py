@@ -18,7 +18,7 @@ from wbc.config.scenario import BalanceControllerConfig, ControllerConfig, Joint
 from wbc.control.balance_controller import BalanceController
 from wbc.control.joint_pd import JointPD
 from wbc.control.stepping import SteppingParams
-from wbc.distribution.alpha_split import AlphaSplit
+from wbc.distribution.registry import make_strategy
 from wbc.model.robot_model import RobotModel
 from wbc.plant.mujoco_plant import PlantState
 
@@ -118,6 +118,6 @@ def make_controller(
             step_limits=StepLimits(**icp.step_limits.model_dump()),
         )
         stepping = SteppingParams(**config.stepping.model_dump())
-        strategy = AlphaSplit()
+        strategy = make_strategy(config, model, q_ref)
         return BalanceRun(BalanceController(model, strategy, params, stepping))
     raise TypeError(f"no controller for {type(config).__name__}")  # pragma: no cover

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from wbc.config.scenario import Scenario
+from wbc.config.task_stack import check_frames
 from wbc.exceptions import ModelError
 from wbc.model.robot import Robot, load_robot
 from wbc.model.robot_model import RobotModel
@@ -165,6 +166,8 @@ def _polygon_changed(polygon: np.ndarray, last: np.ndarray | None, tol: float = 
 def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
     """Run ``scenario``; write ``log.csv`` into ``out_dir`` (a fresh ``runs/...`` if None)."""
     robot = load_robot(scenario.robot)
+    # Frames named by the task stack, at their YAML line ("universe" is no body to orient).
+    check_frames(scenario, [f.name for f in robot.pin_model.frames if f.name != "universe"])
     stance = compute_stance(robot, width=scenario.stance.width, stagger=scenario.stance.stagger)
     plant = build_plant(scenario, robot)
     model = RobotModel(robot)

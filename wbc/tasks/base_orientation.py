@@ -81,8 +81,11 @@ class BaseOrientationTask(AccelerationTask):
         kd: ArrayLike = 20.0,
         priority: int = 1,
         name: str = "base_orientation",
+        frame: str | None = None,
     ) -> None:
         super().__init__(layout, 3, weight, priority, name)
+        #: the oriented frame: any frame fixed to the root body (None: the base body frame)
+        self.frame = frame
         self.kp = np.zeros(3)
         self.kd = np.zeros(3)
         self.set_gains(kp, kd)
@@ -138,9 +141,23 @@ class BaseOrientationTask(AccelerationTask):
     def base_frame_rotation(self, model: RobotModel) -> np.ndarray:
         """Rotation (3, 3) of the base body frame, body to world."""
         if self._frame_rotation is None:
-            frame = model.model.frames[model.base_frame_id]
+            frame_id = model.base_frame_id
+            if self.frame is not None:
+                names = [f.name for f in model.model.frames]
+                on_root = [f.name for f in model.model.frames if f.parentJoint == 1]
+                if self.frame not in names:
+                    raise WbcError(
+                        f"{self.name}: frame {self.frame!r} not in the model; frames on the root "
+                        f"body: {', '.join(on_root)}"
+                    )
+                frame_id = model.model.getFrameId(self.frame)
+            frame = model.model.frames[frame_id]
             if frame.parentJoint != 1:
-                raise WbcError(f"{self.name}: base frame {frame.name!r} is not on the root joint")
+                on_root = [f.name for f in model.model.frames if f.parentJoint == 1]
+                raise WbcError(
+                    f"{self.name}: frame {frame.name!r} is not fixed to the root body; frames on "
+                    f"it: {', '.join(on_root)}"
+                )
             self._frame_rotation = frame.placement.rotation.copy()
         return model.base_rotation @ self._frame_rotation
 

@@ -7,7 +7,9 @@ with the floating-base dynamics as an equality
 
 each stance foot's contact wrench cone as inequalities (minimum normal force, COP inside the
 sole, friction pyramid, yaw moment; :mod:`wbc.constraints.contact_wrench_cone`), a swing foot's
-wrench bounded to zero, the motors' torque limits as bounds, and optionally joint acceleration
+wrench out of the dynamics (its columns zeroed, its cone relaxed: the wrench regularisation
+then holds it at exactly zero; bounds lb = ub = 0 instead made quadprog fail), the motors'
+torque limits as bounds, and optionally joint acceleration
 limits. The QP's size never changes: a swing foot's cone and contact rows are relaxed.
 
 Tasks (:mod:`wbc.tasks`), all fed by the paper's ICP layer and the stepping logic:
@@ -267,10 +269,6 @@ class WbcQp:
             cone.update(model)
             cone.set_active(on)
             cone.set_normal_force_bounds(stance_min_force(self.cone, model, contacts))
-            if on:
-                self.assembler.relax_bounds(f"w{i}")
-            else:
-                self.assembler.set_bounds(f"w{i}", 0.0, 0.0)
             contact = self.contacts[i]
             if on and (not self._stance_prev or not self._stance_prev[i]):
                 contact.set_anchor(None)  # anchor where the sole is at (re)contact
@@ -292,6 +290,11 @@ class WbcQp:
         self.wrench_reg.set_reference(reference)
         for task in self.all_tasks:
             task.update(model)
+        # A swing foot's wrench must not serve any task (the COP task sums every foot): only the
+        # regularisation sees it, and holds it at zero.
+        for i, on in enumerate(stance):
+            if not on:
+                self.cop.objective.A[:, self.layout.wrench(i)] = 0.0
         if self.priority == "strict":
             solution: Solution | HierarchySolution = solve_assembler_hierarchy(
                 self.assembler, self.solver

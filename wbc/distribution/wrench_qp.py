@@ -16,9 +16,11 @@ and the QP is
 
 with :math:`\\mathcal{C}_i` each stance foot's contact wrench cone
 (:class:`~wbc.constraints.contact_wrench_cone.ContactWrenchCone`: minimum normal force, COP in
-the sole, friction pyramid, yaw moment) and a swing foot's wrench bounded to zero, its cone rows
-relaxed, so the QP's shape never changes. (Pinning it through the cone with
-:math:`f_{max} = 0` instead made ProxQP report the problem primal infeasible.)
+the sole, friction pyramid, yaw moment). A swing foot's wrench leaves the total (its columns
+zeroed, its cone relaxed) and the regularisation, whose reference is zero for it, holds it at
+exactly zero, so the QP's shape never changes. (Pinning it through the cone with
+:math:`f_{max} = 0` made ProxQP report the problem primal infeasible; bounds lb = ub = 0 made
+quadprog fail.)
 
 The paper's α (eq. 16–18, §4.2) is a soft target on the vertical-force ratio, and the
 regularisation pulls toward the α-split of eq. (19) for the forces,
@@ -174,12 +176,11 @@ class WrenchQp:
             block = self.layout.wrench(i)
             cone.set_active(contacts.stance[i])
             cone.set_normal_force_bounds(stance_min_force(self.cone, model, contacts))
-            if contacts.stance[i]:
-                self.assembler.relax_bounds(f"w{i}")
-            else:
-                self.assembler.set_bounds(f"w{i}", 0.0, 0.0)  # a swing foot's wrench is zero
             origin = model.sole_placements_world[i].translation
-            self.wrench.A[:, block] = wrench_about_point_matrix(origin, com)
+            if contacts.stance[i]:
+                self.wrench.A[:, block] = wrench_about_point_matrix(origin, com)
+            else:  # out of the total: the regularisation holds it at exactly zero
+                self.wrench.A[:, block] = 0.0
         self.wrench.b[:] = balance.w_act
         alpha = np.where(contacts.stance, balance.alpha, 0.0)
         for i, a in enumerate(alpha):

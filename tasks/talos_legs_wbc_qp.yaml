@@ -55,9 +55,9 @@ controller:
     foot_contact: {weight: 1.0e4, priority: 0, kp: 0.0, kd: 20.0, hard: true}
     # swing foot follows the step planner's trajectory
     swing_foot: {weight: 100.0, priority: 0, kp: 400.0, kd: 40.0, kp_rot: 400.0, kd_rot: 40.0}
-    torque_regularization: {weight: 1.0e-6, priority: 2}
+    torque_regularization: {weight: 1.0e-5, priority: 2}
     wrench_regularization: {weight: 1.0e-5, priority: 2}
-    acceleration_regularization: {weight: 1.0e-6, priority: 2}
+    acceleration_regularization: {weight: 1.0e-5, priority: 2}
   constraints:
     contact_wrench_cone:
       mu: 0.7                 # friction coefficient [-] (> 0)

@@ -56,9 +56,9 @@ WBC_QP_TASKS = {
         "kp_rot": 400.0,
         "kd_rot": 40.0,
     },
-    "torque_regularization": {"weight": 1.0e-6, "priority": 2},
+    "torque_regularization": {"weight": 1.0e-5, "priority": 2},
     "wrench_regularization": {"weight": 1.0e-5, "priority": 2},
-    "acceleration_regularization": {"weight": 1.0e-6, "priority": 2},
+    "acceleration_regularization": {"weight": 1.0e-5, "priority": 2},
 }
 CONE = {
     "mu": 0.7,
@@ -291,15 +291,17 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
             assert scenario.controller.icp == loaded[0].controller.icp  # type: ignore[union-attr]
 
 
-def test_talos_presets_scale_the_pushes_by_the_mass_ratio() -> None:
+def test_talos_presets_push_at_a_quarter_of_the_papers_forces() -> None:
+    """The three talos_legs presets: the paper's pushes x 0.25, the exo12 presets' timing."""
     exo = load_scenario(ROOT / "tasks" / "exo12_alpha_split.yaml")
-    talos = load_scenario(ROOT / "tasks" / "talos_legs_alpha_split.yaml")
-    assert talos.stance.layout == "staggered"
-    assert (talos.stance.width, talos.stance.stagger) == (0.2, 0.08)
-    for push_exo, push_talos in zip(exo.pushes, talos.pushes, strict=True):
-        for f_exo, f_talos in zip(push_exo.force, push_talos.force, strict=True):
-            assert f_talos == pytest.approx(f_exo * 48.7 / 83.0, abs=0.5)
-        assert (push_talos.start, push_talos.duration) == (push_exo.start, push_exo.duration)
+    for strategy in ("alpha_split", "wrench_qp", "wbc_qp"):
+        talos = load_scenario(ROOT / "tasks" / f"talos_legs_{strategy}.yaml")
+        assert talos.stance.layout == "staggered"
+        assert (talos.stance.width, talos.stance.stagger) == (0.2, 0.08)
+        for push_exo, push_talos in zip(exo.pushes, talos.pushes, strict=True):
+            for f_exo, f_talos in zip(push_exo.force, push_talos.force, strict=True):
+                assert f_talos == pytest.approx(f_exo / 0.8 * 0.25, abs=1e-9)
+            assert (push_talos.start, push_talos.duration) == (push_exo.start, push_exo.duration)
 
 
 # --- solver --------------------------------------------------------------------------------------

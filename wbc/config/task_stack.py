@@ -336,7 +336,7 @@ class TorqueRegularizationConfig(TaskConfig):
         priority: level.
     """
 
-    weight: NonNegativeFloat = 1.0e-6
+    weight: NonNegativeFloat = 1.0e-5
     priority: NonNegativeInt = 2
 
 
@@ -360,7 +360,7 @@ class AccelerationRegularizationConfig(TaskConfig):
         priority: level.
     """
 
-    weight: NonNegativeFloat = 1.0e-6
+    weight: NonNegativeFloat = 1.0e-5
     priority: NonNegativeInt = 2
 
 

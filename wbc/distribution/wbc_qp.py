@@ -38,6 +38,7 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
+import pinocchio as pin
 
 from wbc.balance.layer import BalanceOutput
 from wbc.constraints.contact_wrench_cone import ContactWrenchCone
@@ -47,7 +48,7 @@ from wbc.constraints.torque_limits import TorqueLimits
 from wbc.control.stepping import ContactPlan
 from wbc.distribution.strategy import StrategyResult
 from wbc.distribution.swing_control import FootGains
-from wbc.distribution.wrench_qp import ConeParams, stance_min_force
+from wbc.distribution.wrench_qp import ConeParams, ground_frame_of_sole, stance_min_force
 from wbc.exceptions import WbcError
 from wbc.model.robot_model import RobotModel
 from wbc.qp.hierarchy import HierarchySolution, solve_assembler_hierarchy
@@ -111,7 +112,12 @@ class TaskSpec:
 
 
 def default_task_specs() -> dict[str, TaskSpec]:
-    """The default stack (the values of the shipped presets)."""
+    """The default stack (the values of the shipped presets).
+
+    The regularisation weights (1e-5) keep cond(H) near 1e7: at 1e-6 on τ and v̇ (1.3e8) OSQP
+    reached its iteration limit on talos_legs' double-support QP; DAQP, ProxQP and quadprog
+    solved both.
+    """
     return {
         "com": TaskSpec(100.0, 0),
         "cop": TaskSpec(1.0, 1),
@@ -120,9 +126,9 @@ def default_task_specs() -> dict[str, TaskSpec]:
         "posture": TaskSpec(0.1, 2, kp=50.0, kd=10.0),
         "foot_contact": TaskSpec(1.0e4, 0, kp=0.0, kd=20.0, hard=True),
         "swing_foot": TaskSpec(100.0, 0, kp=400.0, kd=40.0, kp_rot=400.0, kd_rot=40.0),
-        "torque_regularization": TaskSpec(1.0e-6, 2),
+        "torque_regularization": TaskSpec(1.0e-5, 2),
         "wrench_regularization": TaskSpec(1.0e-5, 2),
-        "acceleration_regularization": TaskSpec(1.0e-6, 2),
+        "acceleration_regularization": TaskSpec(1.0e-5, 2),
     }
 
 
@@ -266,12 +272,20 @@ class WbcQp:
         self.dynamics.update(model)
         for i, on in enumerate(stance):
             cone = self.cones[i]
-            cone.update(model)
+            cone.set_sole_rotation(ground_frame_of_sole(model, i))
             cone.set_active(on)
             cone.set_normal_force_bounds(stance_min_force(self.cone, model, contacts))
             contact = self.contacts[i]
             if on and (not self._stance_prev or not self._stance_prev[i]):
-                contact.set_anchor(None)  # anchor where the sole is at (re)contact
+                # Anchor where the sole is at (re)contact, flat at its yaw (what the foot
+                # contact's kp pulls toward, when it is > 0; the presets use kp = 0: with 100
+                # the hard contact fought MuJoCo's compliant contact and exo12 fell).
+                placement = model.sole_placements_world[i]
+                R = placement.rotation
+                yaw = float(np.arctan2(R[1, 0], R[0, 0]))
+                c, s = np.cos(yaw), np.sin(yaw)
+                flat = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+                contact.set_anchor(pin.SE3(flat, placement.translation.copy()))
             contact.set_active(on)
             swing = self.swings[i]
             target = contacts.swing if contacts.swing is not None else None

@@ -80,6 +80,10 @@ DEFAULT_SETTINGS: dict[str, dict[str, Any]] = {
         "eps_abs": 1e-9,
         "eps_rel": 1e-9,
         "polishing": True,
+        # polishing with a small sigma and refinement solved the whole-body QPs exactly where
+        # the defaults (sigma 1e-6, 3 refinements) left "polish failed" and 4e-5 off
+        "sigma": 1e-8,
+        "polish_refine_iter": 10,
         "max_iter": 20000,
         "raise_error": False,
     },

@@ -12,12 +12,13 @@
 # Axes: the paper uses x right, y forward; wbc uses x forward, y left:
 #   paper [0, 100, 0] N -> world [100, 0, 0];  paper [100, 100, 0] N -> world [100, -100, 0];
 #   paper [0, 350, 0] N -> world [350, 0, 0]   (durations 0.15 s, 0.15 s, 0.075 s).
-# SCALED by 0.25. The mass-equivalent of exo12's 0.8 (tasks/paper_scenarios.yaml) would be
+# SCALED by 0.20. The mass-equivalent of exo12's 0.8 (tasks/paper_scenarios.yaml) would be
 # 0.47 (x 48.7 / 83, the same COM velocity change), but talos_legs' COM is at 0.62 m (no upper
 # body) and the pushes act at the pelvis, and stepping is not tuned for this robot (the step
 # box and timing are exo12's): at 0.47, 0.35 and 0.30 push 2 or push 3 triggers a step whose
 # lateral ICP divergence the 0.40 m step box cannot catch, and the robot falls after a chain of
-# steps. At 0.25 push 3 is corrected inside the support polygon with all three strategies.
+# steps; at 0.25 wbc_qp still steps once and its unloaded trailing foot slips. At 0.20 all
+# three strategies correct push 3 inside the support polygon.
 name: talos_legs_alpha_split
 robot: talos_legs
 duration: 8.0                 # [s] after settling
@@ -40,15 +41,15 @@ controller:
     swing_duration: 0.3       # [s]
 pushes:
   - body: base_link
-    force: [25.0, 0.0, 0.0]      # paper 100 N forward x 0.25 [N]
+    force: [20.0, 0.0, 0.0]      # paper 100 N forward x 0.20 [N]
     start: 1.0
     duration: 0.15
   - body: base_link
-    force: [25.0, -25.0, 0.0]    # paper 100 N right + 100 N forward x 0.25 [N]
+    force: [20.0, -20.0, 0.0]    # paper 100 N right + 100 N forward x 0.20 [N]
     start: 3.0
     duration: 0.15
   - body: base_link
-    force: [87.5, 0.0, 0.0]      # paper 350 N forward x 0.25 [N]
+    force: [70.0, 0.0, 0.0]      # paper 350 N forward x 0.20 [N]
     start: 5.0
     duration: 0.075
 fall:

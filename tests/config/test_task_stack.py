@@ -291,8 +291,8 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
             assert scenario.controller.icp == loaded[0].controller.icp  # type: ignore[union-attr]
 
 
-def test_talos_presets_push_at_a_quarter_of_the_papers_forces() -> None:
-    """The three talos_legs presets: the paper's pushes x 0.25, the exo12 presets' timing."""
+def test_talos_presets_push_at_a_fifth_of_the_papers_forces() -> None:
+    """The three talos_legs presets: the paper's pushes x 0.20, the exo12 presets' timing."""
     exo = load_scenario(ROOT / "tasks" / "exo12_alpha_split.yaml")
     for strategy in ("alpha_split", "wrench_qp", "wbc_qp"):
         talos = load_scenario(ROOT / "tasks" / f"talos_legs_{strategy}.yaml")
@@ -300,7 +300,7 @@ def test_talos_presets_push_at_a_quarter_of_the_papers_forces() -> None:
         assert (talos.stance.width, talos.stance.stagger) == (0.2, 0.08)
         for push_exo, push_talos in zip(exo.pushes, talos.pushes, strict=True):
             for f_exo, f_talos in zip(push_exo.force, push_talos.force, strict=True):
-                assert f_talos == pytest.approx(f_exo / 0.8 * 0.25, abs=1e-9)
+                assert f_talos == pytest.approx(f_exo / 0.8 * 0.20, abs=1e-9)
             assert (push_talos.start, push_talos.duration) == (push_exo.start, push_exo.duration)
 
 

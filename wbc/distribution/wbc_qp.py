@@ -70,7 +70,7 @@ from wbc.tasks.regularization import (
 )
 from wbc.tasks.swing_foot import SwingFootTask
 
-__all__ = ["TASK_NAMES", "TaskSpec", "WbcQp", "default_task_specs"]
+__all__ = ["STRICT_SETTINGS", "TASK_NAMES", "TaskSpec", "WbcQp", "default_task_specs"]
 
 TASK_NAMES = (
     "com",
@@ -84,6 +84,12 @@ TASK_NAMES = (
     "wrench_regularization",
     "acceleration_regularization",
 )
+
+
+#: Solver settings for the strict hierarchy's reduced QPs. ProxQP at its weighted-QP tolerance
+#: (eps_abs 1e-10) reached its iteration limit on them (12 free variables, 76 inequality rows);
+#: at 1e-6 it solves them. The equalities are exact either way (null-space parametrisation).
+STRICT_SETTINGS: dict[str, dict[str, float | int]] = {"proxqp": {"eps_abs": 1e-6, "max_iter": 2000}}
 
 
 @dataclass(frozen=True)
@@ -311,7 +317,7 @@ class WbcQp:
                 self.cop.objective.A[:, self.layout.wrench(i)] = 0.0
         if self.priority == "strict":
             solution: Solution | HierarchySolution = solve_assembler_hierarchy(
-                self.assembler, self.solver
+                self.assembler, self.solver, **STRICT_SETTINGS.get(self.solver, {})
             )
         else:
             solution = solve_qp(self.assembler.assemble(), self.solver, initvals=self._x)

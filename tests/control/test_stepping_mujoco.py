@@ -1,15 +1,17 @@
 """A push that takes the ICP out of the support polygon: the step of §3.1 case 3, in MuJoCo.
 
-exo12 stands with the left foot 0.10 m ahead; a 450 N forward push for 0.075 s at the phantom
-(33.75 N s) takes the ICP out of the support polygon. Checked against the geometry and the
-plant's measured contacts, not against the controller's own bookkeeping:
+exo12 stands with the left foot 0.10 m ahead; a forward push for 0.075 s at the phantom (400 N
+and 500 N: 30 and 37.5 N s) takes the ICP out of the support polygon. The layer and stepping
+use the paper scenario's settings (t_s = 0.35 s, a 0.3 s swing). Checked against the geometry
+and the plant's measured contacts, not against the controller's own bookkeeping:
 
 * the layer plans a step with the left leg (nearer the ICP) as support, as in the paper's push 3;
 * the right sole really leaves the ground (MuJoCo sole height > 2 cm, no load) and lands on the
   planned location (within 3 cm);
 * the robot ends standing in double support with its ICP back inside the new support polygon.
 
-Stepping is not yet robust over push sizes (500 N and 700 N pushes end in falls; see the README).
+From rest, 400, 450 and 500 N end standing after one step; 550 to 700 N need a second step
+and the robot falls (one-step capture only: no multi-step recovery is implemented).
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from conftest import get_robot
 from wbc.balance.cases import BalanceCase
 from wbc.balance.layer import BalanceParams
 from wbc.control.balance_controller import BalanceController
-from wbc.control.stepping import Phase
+from wbc.control.stepping import Phase, SteppingParams
 from wbc.distribution.alpha_split import AlphaSplit
 from wbc.model.robot_model import RobotModel
 from wbc.model.stance import compute_stance
@@ -29,14 +31,16 @@ from wbc.plant.mujoco_plant import MujocoPlant
 from wbc.plant.push import Push
 
 
-@pytest.fixture(scope="module")
-def run() -> dict[str, object]:
+@pytest.fixture(scope="module", params=[400.0, 500.0], ids=["400N", "500N"])
+def run(request: pytest.FixtureRequest) -> dict[str, object]:
     robot = get_robot("exo12")
     stance = compute_stance(robot, width=0.22, stagger=0.10)
-    push = Push("phantom", (0.0, 0.0, 0.0), (450.0, 0.0, 0.0), 0.5, 0.075)
+    push = Push("phantom", (0.0, 0.0, 0.0), (request.param, 0.0, 0.0), 0.5, 0.075)
     plant = MujocoPlant(robot, pushes=(push,))
     model = RobotModel(robot)
-    controller = BalanceController(model, AlphaSplit(), BalanceParams(t_s=0.4))
+    controller = BalanceController(
+        model, AlphaSplit(), BalanceParams(t_s=0.35), SteppingParams(swing_duration=0.3)
+    )
     state = plant.reset(stance.q, settle_time=0.5, hold=controller.compute)
     controller.reset()
     right_site = plant.model.site("right_sole").id

@@ -174,7 +174,9 @@ def test_run_unknown_frame_is_config_error(
     assert len(err.splitlines()) == 1
     line = _line_of(text, "frame: torso")
     assert f"{path}:{line}: controller.tasks.base_orientation.frame: 'torso' is not a frame" in err
-    assert "pelvis" in err and "left_sole" in err  # the model's frames are listed
+    assert "fixed to its root body" in err
+    assert "pelvis" in err  # the frames fixed to the root body are listed ...
+    assert "left_sole" not in err  # ... not the others, which base_orientation cannot orient
     assert not (tmp_path / "out").exists()  # nothing ran
 
 

@@ -668,7 +668,7 @@ def test_check_frames_reports_the_frame_line(tmp_path: Path) -> None:
     assert len(message.splitlines()) == 1
     assert message == (
         f"{path}:{line_of(text, 'frame:')}: controller.tasks.base_orientation.frame: "
-        f"'torso' is not a frame of exo12; allowed: {', '.join(FRAMES)}"
+        f"'torso' is not a frame of exo12 fixed to its root body; allowed: {', '.join(FRAMES)}"
     )
 
 

@@ -137,14 +137,16 @@ def test_a_rotated_sole_gives_the_same_answer_for_the_rotated_wrench(rng) -> Non
         for w, values in zip(samples, reference, strict=True):
             world = np.concatenate([R @ w[:3], R @ w[3:]])
             np.testing.assert_allclose(cone.inequality.C @ _x(world, 1), values, atol=1e-9)
-    # update(model) uses the model's sole orientation.
+    # update(model) uses the ground frame under the sole: flat, at the sole's yaw.
     model = RobotModel(get_robot("exo12"))
     q = model.robot.standing_configuration()
     q[3:7] = pin.Quaternion(pin.exp3(np.array([0.1, -0.2, 1.2]))).coeffs()
     model.update(q, np.zeros(model.nv))
     C = cone.update(model).C.copy()
-    cone.set_sole_rotation(model.sole_placements_world[1].rotation)
-    np.testing.assert_array_equal(C, cone.inequality.C)
+    R = model.sole_placements_world[1].rotation
+    yaw = np.arctan2(R[1, 0], R[0, 0])
+    cone.set_sole_rotation(pin.exp3(np.array([0.0, 0.0, yaw])))
+    np.testing.assert_allclose(C, cone.inequality.C, atol=1e-12)
     assert not np.any(C[:, LAYOUT.wrench(0)]) and not np.any(C[:, LAYOUT.slice("dv")])
 
 

@@ -34,7 +34,7 @@ PRESETS = [
     for robot in ("exo12", "talos_legs")
     for strategy in ("alpha_split", "wrench_qp", "wbc_qp")
 ]
-MU = 0.7  # the presets' contact_wrench_cone.mu
+MU_DEFAULT = 0.7  # alpha_split has no cone: the QP presets' contact_wrench_cone.mu
 
 
 @dataclass
@@ -54,6 +54,8 @@ class Run:
     stepping: list[bool] = field(default_factory=list)  # a step plan is active
     saturated: list[bool] = field(default_factory=list)  # eq. (10)'s COP outside the SP
     steps: int = 0
+    mu: float = MU_DEFAULT
+    clipped_ticks: int | None = None  # wrench_qp: ticks whose mapped torques were clipped
 
 
 _RUNS: dict[str, Run] = {}
@@ -107,6 +109,10 @@ def _run(name: str) -> Run:
             break
     out.t_end = state.t
     out.steps = controller.stepping.steps_taken
+    constraints = scenario.controller.constraints
+    if constraints is not None:
+        out.mu = constraints.contact_wrench_cone.mu
+    out.clipped_ticks = getattr(controller.strategy, "clipped_ticks", None)
     _RUNS[name] = out
     return out
 
@@ -134,8 +140,8 @@ def test_measured_cop_inside_each_sole_in_double_support(name: str) -> None:
 def test_measured_friction_ratio_within_mu(name: str) -> None:
     run = _run(name)
     ratio = np.array(run.ratio)
-    share = float(np.mean(np.all(ratio <= MU, axis=1)))
-    print(f"{name}: max |f_t|/f_n {ratio.max():.3f}, within μ = {MU} in {share * 100:.3f} %")
+    share = float(np.mean(np.all(ratio <= run.mu, axis=1)))
+    print(f"{name}: max |f_t|/f_n {ratio.max():.3f}, within μ = {run.mu} in {share * 100:.3f} %")
     assert share >= 0.999
 
 
@@ -143,7 +149,12 @@ def test_measured_friction_ratio_within_mu(name: str) -> None:
 def test_qp_strategies_command_torques_within_limits(name: str) -> None:
     run = _run(name)
     worst = float(np.max(np.abs(np.array(run.tau)) / run.limits))
-    print(f"{name}: largest commanded |τ|/limit {worst:.4f}")
+    clipped = ""
+    if run.clipped_ticks is not None:
+        clipped = f" ({run.clipped_ticks} ticks clipped by the map)"
+    # wbc_qp bounds τ in its QP; wrench_qp maps wrenches to τ and clips, so for it this check
+    # holds by construction and the number of clipped ticks is the information.
+    print(f"{name}: largest commanded |τ|/limit {worst:.4f}{clipped}")
     assert worst <= 1.0 + 1e-6
 
 

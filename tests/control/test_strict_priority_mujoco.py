@@ -40,9 +40,12 @@ def test_strict_priority_keeps_exo12_up_through_push_1() -> None:
     half = np.array(robot.sole_half_size())
     sites = [plant.model.site(s).id for s in ("left_sole", "right_sole")]
     worst_cop = -np.inf
+    worst_tau = 0.0
+    limits = robot.torque_limits()
     cases = []
     for _ in range(2500):  # 2.5 s: push 1 at t = 1.0 s for 0.15 s
         tau = run.compute(state)
+        worst_tau = max(worst_tau, float(np.max(np.abs(tau) / limits)))
         cases.append(run.controller.last_balance.case)
         poses = [
             (plant.data.site_xpos[s].copy(), plant.data.site_xmat[s].reshape(3, 3).copy())
@@ -57,4 +60,5 @@ def test_strict_priority_keeps_exo12_up_through_push_1() -> None:
     print(f"strict wbc_qp: worst measured COP {worst_cop * 1000:.2f} mm beyond a sole edge")
     assert worst_cop < 0.002
     assert all(c is BalanceCase.INSIDE_SZ for c in cases)
-    assert np.all(np.abs(tau) <= robot.torque_limits() + 1e-6)
+    print(f"strict wbc_qp: largest commanded |τ|/limit {worst_tau:.4f}")
+    assert worst_tau <= 1.0 + 1e-6

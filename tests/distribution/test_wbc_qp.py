@@ -120,17 +120,41 @@ def test_every_solver_solves_the_controllers_qp(robot: str, single: bool, solver
     assert tau < (1.0 if loose else 0.05)
 
 
+@pytest.mark.parametrize("solver", SOLVERS)
 @pytest.mark.parametrize(("robot", "single"), CASES)
-def test_strict_priority_keeps_the_top_level(robot: str, single: bool) -> None:
+def test_strict_priority_keeps_the_top_level(robot: str, single: bool, solver: str) -> None:
     inputs = make_inputs(robot, single)
     weighted = _solve(inputs, "daqp", "weighted")
-    strict = _solve(inputs, "daqp", "strict")
+    strict = _solve(inputs, solver, "strict")
     top = [t.objective for t in strict.task_list if t.priority == 0]
 
     def cost(x: np.ndarray) -> float:
         return sum(o.cost(x) for o in top)
 
-    print(f"{robot}: top-level cost strict {cost(strict._x):.3e} weighted {cost(weighted._x):.3e}")
+    print(
+        f"{robot} {solver}: top-level cost strict {cost(strict._x):.3e}, "
+        f"weighted {cost(weighted._x):.3e}"
+    )
     assert cost(strict._x) <= cost(weighted._x) + 1e-9
     assert _independent_dynamics_residual(inputs, strict._x, strict) < 1e-8
     assert not np.allclose(strict._x, weighted._x)
+
+
+@pytest.mark.parametrize("robot", ["exo12", "talos_legs"])
+def test_joint_acceleration_limits_bound_the_solution(robot: str) -> None:
+    """A tight joint-acceleration bound is met; without torque limits τ may exceed them."""
+    inputs = make_inputs(robot, single_support=True)
+    free = WbcQp(inputs.model, inputs.q_ref, solver="daqp")
+    free.compute(inputs.model, inputs.balance, inputs.contacts)
+    joints = inputs.model.actuated_v
+    unbounded = float(np.max(np.abs(free._x[free.layout.slice("dv")][joints])))
+    bound = 0.5 * unbounded
+    limited = WbcQp(inputs.model, inputs.q_ref, solver="daqp", joint_acceleration_limit=bound)
+    limited.compute(inputs.model, inputs.balance, inputs.contacts)
+    dv = limited._x[limited.layout.slice("dv")]
+    print(f"{robot}: max |v̇_j| {unbounded:.1f} free, {np.max(np.abs(dv[joints])):.1f} bounded")
+    assert np.all(np.abs(dv[joints]) <= bound + 1e-8)
+    assert _independent_dynamics_residual(inputs, limited._x, limited) < 1e-8
+    no_limits = WbcQp(inputs.model, inputs.q_ref, solver="daqp", torque_scale=None)
+    no_limits.compute(inputs.model, inputs.balance, inputs.contacts)
+    assert np.all(np.isinf(no_limits.assembler.lb[no_limits.layout.slice("tau")]))

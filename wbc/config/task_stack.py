@@ -250,17 +250,20 @@ class AngularMomentumTaskConfig(TaskConfig):
 
 
 class BaseOrientationTaskConfig(TaskConfig):
-    r"""``wbc_qp`` task ``base_orientation``: keep a body upright (its initial orientation).
+    r"""``wbc_qp`` task ``base_orientation``: keep a frame of the root body upright.
 
-    .. math:: \dot\omega^{ref} = k_p \log(R^{ref} R^\top) - k_d \omega
+    The reference is upright at the frame's current heading (only tilt is corrected):
+
+    .. math:: \dot\omega^{ref} = k_p\, e_{tilt}(R) - k_d \omega
 
     Attributes:
         weight: [-].
         priority: level.
         kp: stiffness [1/s²].
         kd: damping [1/s].
-        frame: a frame of the robot model; ``None`` = the root (free-flyer) body. Checked against
-            the model by :func:`check_frames` once the robot is loaded.
+        frame: a frame fixed to the robot's root (free-flyer) body; ``None`` = the root body's
+            own frame. Checked against the model by :func:`check_frames` once the robot is
+            loaded.
     """
 
     weight: NonNegativeFloat = 10.0
@@ -713,6 +716,6 @@ def check_frames(scenario: Scenario, frame_names: Sequence[str]) -> None:
     if frame is not None and frame not in frame_names:
         raise scenario.source.error(
             ("controller", "tasks", "base_orientation", "frame"),
-            f"{frame!r} is not a frame of {scenario.robot}",
+            f"{frame!r} is not a frame of {scenario.robot} fixed to its root body",
             allowed=frame_names,
         )

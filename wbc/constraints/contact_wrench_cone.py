@@ -2,7 +2,9 @@
 
 The wrench of foot i in the QP is :math:`w = (f, m)`, world axes, moment about the sole origin
 (the centre of the sole's bottom face, :mod:`wbc.model.description`). The rows are written in
-the sole frame, :math:`w^s = (R^T f, R^T m)` with R the sole rotation (sole to world), so
+the ground frame under the sole (flat, at the sole's yaw: :func:`ground_frame_of_sole`; any
+rotation can be given to :meth:`ContactWrenchCone.set_sole_rotation`),
+:math:`w^s = (R^T f, R^T m)` with R that frame's rotation (to world), so
 :math:`C = C^s\\,\\mathrm{diag}(R^T, R^T)` is rebuilt each update. In the sole frame, with
 X, Y the half length and half width of the rectangular sole [m] and μ the friction coefficient:
 
@@ -33,10 +35,11 @@ X, Y the half length and half width of the rectangular sole [m] and μ the frict
    conservative: only when the foot's yaw is held otherwise).
 
 :meth:`ContactWrenchCone.set_active` ``(False)`` relaxes every row (:math:`-\\infty, +\\infty`)
-for an unloaded or swing foot, whose wrench block should then be bounded to zero in the variable
-bounds. Keeping the cone active with :math:`f_{max} = 0` also pins every component to 0 (all but
-:math:`m_z` with ``yaw="none"``), but through many degenerate rows: ProxQP has reported such
-problems primal infeasible, so prefer the bounds. The row count never changes.
+for an unloaded or swing foot. The strategies then take that foot's wrench out of the dynamics
+and the tasks and let a regularisation hold it at zero: bounding it to zero (lb = ub = 0) made
+quadprog fail, and keeping the cone active with :math:`f_{max} = 0` (which pins every component
+to 0, all but :math:`m_z` with ``yaw="none"``, through many degenerate rows) made ProxQP report
+the problem primal infeasible. The row count never changes.
 """
 
 from __future__ import annotations
@@ -50,9 +53,24 @@ from wbc.model.robot_model import RobotModel
 from wbc.qp.layout import VariableLayout
 from wbc.qp.records import Inequality
 
-__all__ = ["ContactWrenchCone", "sole_frame_cone_rows"]
+__all__ = ["ContactWrenchCone", "ground_frame_of_sole", "sole_frame_cone_rows"]
 
 _YAW_MODES = ("caron", "none")
+
+
+def ground_frame_of_sole(model: RobotModel, foot: int) -> np.ndarray:
+    """Rotation (3, 3) of the ground frame under a sole: flat (z = the ground normal), at the
+    sole's yaw.
+
+    :meth:`ContactWrenchCone.update` writes the cone in this frame, not in the sole's own:
+    friction and unilaterality are about the ground's normal. In a tilted sole's frame the cone
+    let a foot that had rolled 9° after a wide step push with |f_t|/f_n = 0.71 against the
+    ground (its cone's 0.49 met in the sole frame).
+    """
+    R = model.sole_placements_world[foot].rotation
+    yaw = float(np.arctan2(R[1, 0], R[0, 0]))
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def sole_frame_cone_rows(
@@ -212,10 +230,11 @@ class ContactWrenchCone:
         return self.inequality
 
     def update(self, model: RobotModel) -> Inequality:
-        """Rotate the rows with the sole's current orientation; returns :attr:`inequality`."""
+        """Rotate the rows into the ground frame under the sole (:func:`ground_frame_of_sole`);
+        returns :attr:`inequality`."""
         if self.foot >= len(model.sole_placements_world):
             raise WbcError(
                 f"{self.name}: foot {self.foot} out of range; the model has "
                 f"{len(model.sole_placements_world)} soles"
             )
-        return self.set_sole_rotation(model.sole_placements_world[self.foot].rotation)
+        return self.set_sole_rotation(ground_frame_of_sole(model, self.foot))

@@ -48,7 +48,7 @@ from wbc.constraints.torque_limits import TorqueLimits
 from wbc.control.stepping import ContactPlan
 from wbc.distribution.strategy import StrategyResult
 from wbc.distribution.swing_control import FootGains
-from wbc.distribution.wrench_qp import ConeParams, ground_frame_of_sole, stance_min_force
+from wbc.distribution.wrench_qp import ConeParams, stance_min_force
 from wbc.exceptions import WbcError
 from wbc.model.robot_model import RobotModel
 from wbc.qp.hierarchy import HierarchySolution, solve_assembler_hierarchy
@@ -86,10 +86,14 @@ TASK_NAMES = (
 )
 
 
-#: Solver settings for the strict hierarchy's reduced QPs. ProxQP at its weighted-QP tolerance
-#: (eps_abs 1e-10) reached its iteration limit on them (12 free variables, 76 inequality rows);
-#: at 1e-6 it solves them. The equalities are exact either way (null-space parametrisation).
-STRICT_SETTINGS: dict[str, dict[str, float | int]] = {"proxqp": {"eps_abs": 1e-6, "max_iter": 2000}}
+#: Solver settings for the strict hierarchy's reduced QPs (12 free variables, 76 inequality
+#: rows). At their weighted-QP tolerances ProxQP (eps_abs 1e-10) reached its iteration limit and
+#: OSQP (1e-9) ended "solved inaccurate" on talos_legs' double support; at 1e-6 both solve them.
+#: The equalities stay exact either way (null-space parametrisation).
+STRICT_SETTINGS: dict[str, dict[str, float | int]] = {
+    "proxqp": {"eps_abs": 1e-6, "max_iter": 2000},
+    "osqp": {"eps_abs": 1e-6, "eps_rel": 1e-6},
+}
 
 
 @dataclass(frozen=True)
@@ -278,7 +282,7 @@ class WbcQp:
         self.dynamics.update(model)
         for i, on in enumerate(stance):
             cone = self.cones[i]
-            cone.set_sole_rotation(ground_frame_of_sole(model, i))
+            cone.update(model)  # ground frame at the sole's yaw
             cone.set_active(on)
             cone.set_normal_force_bounds(stance_min_force(self.cone, model, contacts))
             contact = self.contacts[i]
@@ -294,14 +298,15 @@ class WbcQp:
                 contact.set_anchor(pin.SE3(flat, placement.translation.copy()))
             contact.set_active(on)
             swing = self.swings[i]
-            target = contacts.swing if contacts.swing is not None else None
+            target = contacts.swing
             if not on and target is not None and target.foot == i:
                 swing.set_active(True)
                 swing.set_target(target.position, target.velocity, target.acceleration, target.yaw)
             else:
                 swing.set_active(False)
         self._stance_prev = stance
-        gravity = np.array([0.0, 0.0, -9.81])
+        g = balance.omega0**2 * float(balance.com[2])  # the layer's g: ω0² = g / z
+        gravity = np.array([0.0, 0.0, -g])
         self.com.set_reference(acceleration=balance.w_act[:3] / self.mass + gravity)
         self.cop.set_reference(balance.cop_d)
         alpha = np.where(stance, balance.alpha, 0.0)

@@ -59,7 +59,6 @@ from wbc.qp.solve import Solution, resolve_solver, solve_qp
 __all__ = [
     "ConeParams",
     "WrenchQp",
-    "ground_frame_of_sole",
     "stance_min_force",
     "wrench_about_point_matrix",
 ]
@@ -100,21 +99,6 @@ class ConeParams:
     yaw_moment: bool = True
     cop_margin: float = 0.01
     min_share: float = 0.05
-
-
-def ground_frame_of_sole(model: RobotModel, foot: int) -> np.ndarray:
-    """Rotation (3, 3) of the ground frame under a sole: flat (z = the ground normal), at the
-    sole's yaw.
-
-    The contact wrench cones are written in this frame, not in the sole's own: friction and
-    unilaterality are about the ground's normal. In a tilted sole's frame the cone let a foot
-    that had rolled 9° after a wide step push with |f_t|/f_n = 0.71 against the ground (its
-    cone's 0.49 met in the sole frame).
-    """
-    R = model.sole_placements_world[foot].rotation
-    yaw = float(np.arctan2(R[1, 0], R[0, 0]))
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def stance_min_force(cone: ConeParams, model: RobotModel, contacts: ContactPlan) -> float:
@@ -193,7 +177,7 @@ class WrenchQp:
         """Joint torques (see module docstring)."""
         com = model.com
         for i, cone in enumerate(self.cones):
-            cone.set_sole_rotation(ground_frame_of_sole(model, i))
+            cone.update(model)  # ground frame at the sole's yaw
             block = self.layout.wrench(i)
             cone.set_active(contacts.stance[i])
             cone.set_normal_force_bounds(stance_min_force(self.cone, model, contacts))

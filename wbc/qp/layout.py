@@ -5,8 +5,9 @@ The whole-body QP's decision vector is
 .. math:: x = [\\dot v \\;(n_v),\\; \\tau \\;(n_j),\\; w_0 \\;(6),\\; w_1 \\;(6)]
 
 with :math:`w_i` the contact wrench of foot i (force, moment about the sole origin, world axes).
-Its size never changes across contact phases: a swing foot keeps its wrench block, bounded to
-zero. Every task and constraint addresses the vector only through a layout, so a block can be
+Its size never changes across contact phases: a swing foot keeps its wrench block (the
+strategies take it out of the dynamics and the tasks, and a regularisation holds it at zero).
+Every task and constraint addresses the vector only through a layout, so a block can be
 added (a slack, a third contact) without touching them.
 """
 

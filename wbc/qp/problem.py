@@ -200,8 +200,8 @@ class QpAssembler:
 
     Bounds: :attr:`lb` and :attr:`ub` (n,) belong to the assembler (``±inf`` by default, or the
     arrays passed in, kept by reference); callers write into them, e.g.
-    ``asm.set_bounds("tau", -tau_max, tau_max)`` or ``asm.set_bounds("w1", 0.0, 0.0)`` for an
-    unloaded foot, and :meth:`assemble` copies them into the problem.
+    ``asm.set_bounds("tau", -tau_max, tau_max)``, and :meth:`assemble` copies them into the
+    problem. (Equal bounds lb = ub are accepted but made quadprog fail on the whole-body QP.)
 
     Args:
         layout: the decision vector's layout (or its size n).

@@ -166,8 +166,9 @@ def _polygon_changed(polygon: np.ndarray, last: np.ndarray | None, tol: float = 
 def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
     """Run ``scenario``; write ``log.csv`` into ``out_dir`` (a fresh ``runs/...`` if None)."""
     robot = load_robot(scenario.robot)
-    # Frames named by the task stack, at their YAML line ("universe" is no body to orient).
-    check_frames(scenario, [f.name for f in robot.pin_model.frames if f.name != "universe"])
+    # Frames named by the task stack, at their YAML line: base_orientation orients a frame
+    # fixed to the root (free-flyer) body, so those are the allowed values.
+    check_frames(scenario, [f.name for f in robot.pin_model.frames if f.parentJoint == 1])
     stance = compute_stance(robot, width=scenario.stance.width, stagger=scenario.stance.stagger)
     plant = build_plant(scenario, robot)
     model = RobotModel(robot)

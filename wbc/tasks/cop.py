@@ -27,7 +27,7 @@ residual is
 
 zero exactly when the COP is at :math:`p^d` (for :math:`f_z \\ne 0`); the cost is
 :math:`\\tfrac12 w f_z^2 \\lVert p - p^d \\rVert^2`. Every wrench block of the layout counts: a
-swing foot's wrench is held at zero by its cone or bounds.
+strategy zeroes a swing foot's columns (``wbc_qp`` does, after :meth:`update`).
 """
 
 from __future__ import annotations

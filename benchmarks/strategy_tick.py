@@ -18,11 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from wbc.config.scenario import load_scenario
-from wbc.model.robot import load_robot
-from wbc.model.robot_model import RobotModel
-from wbc.model.stance import compute_stance
-from wbc.sim.controllers import BalanceRun, make_controller
-from wbc.sim.runner import build_plant
+from wbc.sim.controllers import BalanceRun
+from wbc.sim.runner import prepare_run
 
 TASKS = Path(__file__).resolve().parents[1] / "tasks"
 
@@ -42,14 +39,9 @@ def run(robot: str, strategy: str, seconds: float, solver: str | None, priority:
         updates["priority"] = priority
     if updates:
         controller_config = controller_config.model_copy(update=updates)
-    robot_ = load_robot(scenario.robot)
-    stance = compute_stance(robot_, width=scenario.stance.width, stagger=scenario.stance.stagger)
-    plant = build_plant(scenario, robot_)
-    model = RobotModel(robot_)
-    run_ = make_controller(controller_config, model, stance.q[model.actuated_v + 1])
+    prepared = prepare_run(scenario, controller_config)
+    plant, run_, state = prepared.plant, prepared.controller, prepared.state
     assert isinstance(run_, BalanceRun)
-    state = plant.reset(stance.q, settle_time=scenario.stance.settle_time, hold=run_.compute)
-    run_.controller.reset()
     ticks = round(seconds / scenario.control.period)
     total, solve = np.empty(ticks), np.full(ticks, np.nan)
     clock = time.perf_counter

@@ -29,11 +29,8 @@ from wbc.balance.polygon import ConvexPolygon
 from wbc.balance.support import sole_corners
 from wbc.config.scenario import load_scenario
 from wbc.control.stepping import Phase
-from wbc.model.robot import load_robot
-from wbc.model.robot_model import RobotModel
-from wbc.model.stance import compute_stance
-from wbc.sim.controllers import BalanceRun, make_controller
-from wbc.sim.runner import build_plant
+from wbc.sim.controllers import BalanceRun
+from wbc.sim.runner import prepare_run
 
 SCENARIO = Path(__file__).resolve().parents[2] / "tasks" / "paper_scenarios.yaml"
 
@@ -60,15 +57,10 @@ class Trace:
 @pytest.fixture(scope="module")
 def trace() -> Trace:
     scenario = load_scenario(SCENARIO)
-    robot = load_robot(scenario.robot)
-    stance = compute_stance(robot, width=scenario.stance.width, stagger=scenario.stance.stagger)
-    plant = build_plant(scenario, robot)
-    model = RobotModel(robot)
-    run = make_controller(scenario.controller, model, stance.q[model.actuated_v + 1])
+    prepared = prepare_run(scenario)
+    robot, plant, run, state = prepared.robot, prepared.plant, prepared.controller, prepared.state
     assert isinstance(run, BalanceRun)
     controller = run.controller
-    state = plant.reset(stance.q, settle_time=scenario.stance.settle_time, hold=run.compute)
-    controller.reset()
     sites = [plant.model.site(name).id for name in ("left_sole", "right_sole")]
     half = robot.sole_half_size()
     out = Trace()

@@ -20,13 +20,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from wbc.balance.cases import BalanceCase
 from wbc.config.scenario import load_scenario
 from wbc.control.stepping import Phase
-from wbc.model.robot import load_robot
-from wbc.model.robot_model import RobotModel
-from wbc.model.stance import compute_stance
-from wbc.sim.controllers import BalanceRun, make_controller
-from wbc.sim.runner import build_plant
+from wbc.sim.controllers import BalanceRun
+from wbc.sim.runner import prepare_run
 
 TASKS = Path(__file__).resolve().parents[2] / "tasks"
 PRESETS = [
@@ -53,6 +51,7 @@ class Run:
     icp_error: list[float] = field(default_factory=list)
     stepping: list[bool] = field(default_factory=list)  # a step plan is active
     saturated: list[bool] = field(default_factory=list)  # eq. (10)'s COP outside the SP
+    inside_sz: list[bool] = field(default_factory=list)  # desired ICP = ICP by definition
     steps: int = 0
     mu: float = MU_DEFAULT
     clipped_ticks: int | None = None  # wrench_qp: ticks whose mapped torques were clipped
@@ -65,15 +64,10 @@ def _run(name: str) -> Run:
     if name in _RUNS:
         return _RUNS[name]
     scenario = load_scenario(TASKS / f"{name}.yaml")
-    robot = load_robot(scenario.robot)
-    stance = compute_stance(robot, width=scenario.stance.width, stagger=scenario.stance.stagger)
-    plant = build_plant(scenario, robot)
-    model = RobotModel(robot)
-    run = make_controller(scenario.controller, model, stance.q[model.actuated_v + 1])
+    prepared = prepare_run(scenario)
+    robot, plant, run, state = prepared.robot, prepared.plant, prepared.controller, prepared.state
     assert isinstance(run, BalanceRun)
     controller = run.controller
-    state = plant.reset(stance.q, settle_time=scenario.stance.settle_time, hold=run.compute)
-    controller.reset()
     sites = [plant.model.site(s).id for s in ("left_sole", "right_sole")]
     out = Run(
         name,
@@ -89,6 +83,7 @@ def _run(name: str) -> Run:
         out.icp_error.append(float(np.linalg.norm(b.icp - b.icp_d)))
         out.stepping.append(b.plan is not None)
         out.saturated.append(not b.sp.contains(b.cop_d_raw))
+        out.inside_sz.append(b.case is BalanceCase.INSIDE_SZ)
         double = c.phase is Phase.DOUBLE_SUPPORT and all(c.stance)
         poses = [
             (plant.data.site_xpos[s].copy(), plant.data.site_xmat[s].reshape(3, 3).copy())
@@ -164,21 +159,26 @@ def test_wbc_qp_tracks_the_desired_icp(name: str) -> None:
     error = np.array(run.icp_error)
     stepping = np.array(run.stepping)
     free = ~stepping & ~np.array(run.saturated)
+    # Inside the SZ the desired ICP is the ICP itself: only the other free ticks test tracking.
+    steered = free & ~np.array(run.inside_sz)
     balance, tracked = error[~stepping], error[free]
 
     def rms(e: np.ndarray) -> float:
-        return float(np.sqrt(np.mean(e**2)))
+        return float(np.sqrt(np.mean(e**2))) if e.size else 0.0
 
     print(
         f"{name}: |ICP - desired ICP| outside steps: RMS {rms(balance) * 1000:.2f} mm, peak "
         f"{balance.max() * 1000:.1f} mm; where eq. (10)'s COP is inside the SP "
         f"({free.mean() * 100:.1f} % of ticks): RMS {rms(tracked) * 1000:.2f} mm, peak "
-        f"{tracked.max() * 1000:.1f} mm; whole run (during a step the desired ICP is eq. 7's "
-        f"target ahead): RMS {rms(error) * 1000:.1f} mm, peak {error.max() * 1000:.1f} mm"
+        f"{tracked.max() * 1000:.1f} mm, of which steered back to the SZ "
+        f"({steered.sum()} ticks): RMS {rms(error[steered]) * 1000:.2f} mm; whole run (during a "
+        f"step the desired ICP is eq. 7's target ahead): RMS {rms(error) * 1000:.1f} mm, peak "
+        f"{error.max() * 1000:.1f} mm"
     )
     # Where the support can give the COP eq. (10) asks for, eq. (8) closes the ICP error at
     # K_ICP = 100 /s: the error stays at millimetres. Where it cannot (after a step the ICP can
     # land 10 cm outside the new SZ, the COP pinned at the SP edge), the error is what the
     # support allows, not a tracking error.
     assert rms(tracked) < 0.005
+    assert rms(error[steered]) < 0.005
     assert free.mean() > 0.5

@@ -15,11 +15,8 @@ import numpy as np
 
 from wbc.balance.cases import BalanceCase
 from wbc.config.scenario import load_scenario
-from wbc.model.robot import load_robot
-from wbc.model.robot_model import RobotModel
-from wbc.model.stance import compute_stance
-from wbc.sim.controllers import BalanceRun, make_controller
-from wbc.sim.runner import build_plant
+from wbc.sim.controllers import BalanceRun
+from wbc.sim.runner import prepare_run
 
 PRESET = Path(__file__).resolve().parents[2] / "tasks" / "exo12_wbc_qp.yaml"
 
@@ -27,16 +24,11 @@ PRESET = Path(__file__).resolve().parents[2] / "tasks" / "exo12_wbc_qp.yaml"
 def test_strict_priority_keeps_exo12_up_through_push_1() -> None:
     scenario = load_scenario(PRESET)
     controller_config = scenario.controller.model_copy(update={"priority": "strict"})
-    robot = load_robot(scenario.robot)
-    stance = compute_stance(robot, width=scenario.stance.width, stagger=scenario.stance.stagger)
-    plant = build_plant(scenario, robot)
-    model = RobotModel(robot)
-    run = make_controller(controller_config, model, stance.q[model.actuated_v + 1])
+    prepared = prepare_run(scenario, controller_config)
+    robot, plant, run, state = prepared.robot, prepared.plant, prepared.controller, prepared.state
     assert isinstance(run, BalanceRun)
     strategy = run.controller.strategy
     assert getattr(strategy, "priority", None) == "strict"
-    state = plant.reset(stance.q, settle_time=scenario.stance.settle_time, hold=run.compute)
-    run.controller.reset()
     half = np.array(robot.sole_half_size())
     sites = [plant.model.site(s).id for s in ("left_sole", "right_sole")]
     worst_cop = -np.inf

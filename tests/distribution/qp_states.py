@@ -17,6 +17,14 @@ from wbc.model.robot_model import RobotModel
 from wbc.model.stance import compute_stance
 
 
+def ground_frame(rotation: np.ndarray) -> np.ndarray:
+    """Flat frame at a sole's yaw (written out here, independently of the library): the cones
+    bound the wrench against the ground's normal."""
+    yaw = np.arctan2(rotation[1, 0], rotation[0, 0])
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
 @dataclass
 class TickInputs:
     model: RobotModel

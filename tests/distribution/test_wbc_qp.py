@@ -19,7 +19,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import qpsolvers
-from qp_states import TickInputs, make_inputs
+from qp_states import TickInputs, ground_frame, make_inputs
 
 from wbc.distribution.wbc_qp import WbcQp
 from wbc.model.description import SOLE_FRAMES
@@ -56,13 +56,6 @@ def _independent_dynamics_residual(inputs: TickInputs, x: np.ndarray, strategy: 
     return float(np.max(np.abs(residual)))
 
 
-def _ground_frame(rotation: np.ndarray) -> np.ndarray:
-    """Flat frame at the sole's yaw: the cones bound the wrench against the ground's normal."""
-    yaw = np.arctan2(rotation[1, 0], rotation[0, 0])
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
 @pytest.mark.parametrize(("robot", "single"), CASES)
 def test_solution_satisfies_dynamics_contacts_cones_and_limits(robot: str, single: bool) -> None:
     inputs = make_inputs(robot, single)
@@ -82,7 +75,7 @@ def test_solution_satisfies_dynamics_contacts_cones_and_limits(robot: str, singl
         np.testing.assert_allclose(
             model.J_soles[i] @ dv + model.sole_drifts[i], contact.desired, atol=1e-8
         )
-        R = _ground_frame(model.sole_placements_world[i].rotation)
+        R = ground_frame(model.sole_placements_world[i].rotation)
         f, m = R.T @ w[:3], R.T @ w[3:]
         hx, hy = model.robot.sole_half_size()
         margin = strategy.cone.cop_margin

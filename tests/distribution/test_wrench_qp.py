@@ -16,7 +16,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import qpsolvers
-from qp_states import make_inputs
+from qp_states import ground_frame, make_inputs
 
 from wbc.balance.polygon import ConvexPolygon
 from wbc.balance.support import sole_corners
@@ -63,13 +63,6 @@ def _feasible_w_act(model, stance, rng, margin: float, mu: float) -> np.ndarray:
     return _total_about_com(model, wrenches)
 
 
-def _ground_frame(rotation: np.ndarray) -> np.ndarray:
-    """Flat frame at the sole's yaw: the cones bound the wrench against the ground's normal."""
-    yaw = np.arctan2(rotation[1, 0], rotation[0, 0])
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
 @pytest.mark.parametrize(("robot", "single"), CASES)
 @pytest.mark.parametrize("seed", range(3))
 def test_feasible_w_act_is_realised_inside_the_cones(robot: str, single: bool, seed: int) -> None:
@@ -95,7 +88,7 @@ def test_feasible_w_act_is_realised_inside_the_cones(robot: str, single: bool, s
         if not on:
             assert np.all(np.abs(w) < 1e-9)
             continue
-        R = _ground_frame(model.sole_placements_world[i].rotation)
+        R = ground_frame(model.sole_placements_world[i].rotation)
         f, m = R.T @ w[:3], R.T @ w[3:]
         cop = np.array([-m[1] / f[2], m[0] / f[2]])
         assert f[2] >= f_min - 1e-6

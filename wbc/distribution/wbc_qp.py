@@ -41,14 +41,14 @@ import numpy as np
 import pinocchio as pin
 
 from wbc.balance.layer import BalanceOutput
-from wbc.constraints.contact_wrench_cone import ContactWrenchCone
+from wbc.constraints.contact_wrench_cone import ground_frame_of_sole
 from wbc.constraints.dynamics import DynamicsConstraint
 from wbc.constraints.joint_acceleration_limits import JointAccelerationLimits
 from wbc.constraints.torque_limits import TorqueLimits
 from wbc.control.stepping import ContactPlan
 from wbc.distribution.strategy import StrategyResult
 from wbc.distribution.swing_control import FootGains
-from wbc.distribution.wrench_qp import ConeParams, stance_min_force
+from wbc.distribution.wrench_qp import ConeParams, make_cones, update_cones, vertical_shares
 from wbc.exceptions import WbcError
 from wbc.model.robot_model import RobotModel
 from wbc.qp.hierarchy import HierarchySolution, solve_assembler_hierarchy
@@ -185,28 +185,25 @@ class WbcQp:
         self.layout = layout = VariableLayout.inverse_dynamics(model.nv, nj, n_feet)
         self.mass = model.mass
 
-        def spec(name: str) -> TaskSpec:
-            return specs[name]
-
-        s = spec("com")
+        s = specs["com"]
         self.com = ComTask(layout, s.weight, 0.0, 0.0, s.priority)
-        self.cop = CopTask(layout, spec("cop").weight, spec("cop").priority)
-        s = spec("angular_momentum")
+        self.cop = CopTask(layout, specs["cop"].weight, specs["cop"].priority)
+        s = specs["angular_momentum"]
         self.angular_momentum = AngularMomentumTask(layout, s.weight, s.kd, s.priority)
-        s = spec("base_orientation")
+        s = specs["base_orientation"]
         self.base_orientation = BaseOrientationTask(
             layout, s.weight, s.kp, s.kd, s.priority, frame=s.frame
         )
-        s = spec("posture")
+        s = specs["posture"]
         self.posture = PostureTask(layout, s.weight, s.kp, s.kd, s.priority)
         self.posture.set_reference(np.asarray(self.q_ref, float))
-        s = spec("foot_contact")
+        s = specs["foot_contact"]
         self.contact_hard = s.hard
         self.contacts = [
             FootContactTask(layout, i, s.weight, s.kp, s.kd, s.kp_rot, s.kd_rot, s.priority)
             for i in range(n_feet)
         ]
-        s = spec("swing_foot")
+        s = specs["swing_foot"]
         gains = FootGains(
             s.kp,
             s.kd,
@@ -216,23 +213,15 @@ class WbcQp:
         self.swings = [SwingFootTask(layout, i, s.weight, gains, s.priority) for i in range(n_feet)]
         for task in self.swings:
             task.set_active(False)
-        s = spec("torque_regularization")
+        s = specs["torque_regularization"]
         self.torque_reg = TorqueRegularization(layout, s.weight, s.priority)
-        s = spec("wrench_regularization")
+        s = specs["wrench_regularization"]
         self.wrench_reg = WrenchRegularization(layout, s.weight, s.priority)
-        s = spec("acceleration_regularization")
+        s = specs["acceleration_regularization"]
         self.acceleration_reg = AccelerationRegularization(layout, s.weight, s.priority)
 
         self.dynamics = DynamicsConstraint(layout)
-        hx, hy = model.robot.sole_half_size()
-        half = (hx - self.cone.cop_margin, hy - self.cone.cop_margin)
-        yaw = "caron" if self.cone.yaw_moment else "none"
-        self.cones = [
-            ContactWrenchCone(
-                layout, i, half, self.cone.mu, self.cone.n_facets, self.cone.f_min, yaw=yaw
-            )
-            for i in range(n_feet)
-        ]
+        self.cones = make_cones(layout, model, self.cone)
         task_list: list[Task] = [
             self.com,
             self.cop,
@@ -280,22 +269,15 @@ class WbcQp:
         stance = tuple(bool(s) for s in contacts.stance)
         self.dynamics.set_contacts(stance)
         self.dynamics.update(model)
+        update_cones(self.cones, self.cone, model, balance, contacts)
         for i, on in enumerate(stance):
-            cone = self.cones[i]
-            cone.update(model)  # ground frame at the sole's yaw
-            cone.set_active(on)
-            cone.set_normal_force_bounds(stance_min_force(self.cone, model, contacts))
             contact = self.contacts[i]
             if on and (not self._stance_prev or not self._stance_prev[i]):
                 # Anchor where the sole is at (re)contact, flat at its yaw (what the foot
                 # contact's kp pulls toward, when it is > 0; the presets use kp = 0: with 100
                 # the hard contact fought MuJoCo's compliant contact and exo12 fell).
-                placement = model.sole_placements_world[i]
-                R = placement.rotation
-                yaw = float(np.arctan2(R[1, 0], R[0, 0]))
-                c, s = np.cos(yaw), np.sin(yaw)
-                flat = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-                contact.set_anchor(pin.SE3(flat, placement.translation.copy()))
+                position = model.sole_placements_world[i].translation.copy()
+                contact.set_anchor(pin.SE3(ground_frame_of_sole(model, i), position))
             contact.set_active(on)
             swing = self.swings[i]
             target = contacts.swing
@@ -330,7 +312,5 @@ class WbcQp:
         self._x[:] = solution.x
         tau = solution.x[self.layout.slice("tau")].copy()
         wrenches = solution.x[self.layout.size - 6 * len(stance) :].reshape(-1, 6).copy()
-        fz = wrenches[:, 2]
-        total = float(fz.sum())
-        applied = fz / total if total > 0.0 else alpha
+        applied = vertical_shares(wrenches, alpha)
         return StrategyResult(tau=tau, wrench_feet_world=wrenches, alpha=applied)

@@ -59,7 +59,10 @@ from wbc.qp.solve import Solution, resolve_solver, solve_qp
 __all__ = [
     "ConeParams",
     "WrenchQp",
+    "make_cones",
     "stance_min_force",
+    "update_cones",
+    "vertical_shares",
     "wrench_about_point_matrix",
 ]
 
@@ -101,11 +104,55 @@ class ConeParams:
     min_share: float = 0.05
 
 
-def stance_min_force(cone: ConeParams, model: RobotModel, contacts: ContactPlan) -> float:
-    """Minimum normal force of a stance foot this tick [N] (see :attr:`ConeParams.min_share`)."""
+def stance_min_force(cone: ConeParams, weight: float, contacts: ContactPlan) -> float:
+    """Minimum normal force of a stance foot this tick [N] (see :attr:`ConeParams.min_share`).
+
+    Args:
+        cone: cone parameters.
+        weight: the robot's weight m g [N].
+        contacts: this tick's contact plan.
+    """
     if all(contacts.stance) and contacts.phase is Phase.DOUBLE_SUPPORT:
-        return max(cone.f_min, cone.min_share * model.mass * 9.81)
+        return max(cone.f_min, cone.min_share * weight)
     return cone.f_min
+
+
+def make_cones(
+    layout: VariableLayout, model: RobotModel, params: ConeParams
+) -> list[ContactWrenchCone]:
+    """One contact wrench cone per sole on ``layout``'s wrench blocks, on the sole shrunk by
+    ``params.cop_margin``."""
+    hx, hy = model.robot.sole_half_size()
+    half = (hx - params.cop_margin, hy - params.cop_margin)
+    yaw = "caron" if params.yaw_moment else "none"
+    return [
+        ContactWrenchCone(layout, i, half, params.mu, params.n_facets, params.f_min, yaw=yaw)
+        for i in range(len(model.sole_frame_ids))
+    ]
+
+
+def update_cones(
+    cones: list[ContactWrenchCone],
+    params: ConeParams,
+    model: RobotModel,
+    balance: BalanceOutput,
+    contacts: ContactPlan,
+) -> None:
+    """Rotate each cone into the ground frame under its sole, relax a swing foot's, and set the
+    stance feet's minimum normal force (with the layer's g: :math:`\\omega_0^2 z`)."""
+    weight = model.mass * balance.omega0**2 * float(balance.com[2])
+    f_min = stance_min_force(params, weight, contacts)
+    for cone, on in zip(cones, contacts.stance, strict=True):
+        cone.update(model)  # ground frame at the sole's yaw
+        cone.set_active(on)
+        cone.set_normal_force_bounds(f_min)
+
+
+def vertical_shares(wrenches: np.ndarray, fallback: np.ndarray) -> np.ndarray:
+    """Each foot's share of the total vertical force (n,), or ``fallback`` with no load."""
+    fz = wrenches[:, 2]
+    total = float(fz.sum())
+    return fz / total if total > 0.0 else fallback
 
 
 @dataclass
@@ -150,17 +197,9 @@ class WrenchQp:
         self.wrench = Objective.zeros("wrench", 6, n, self.wrench_weight)
         self.wrench.weight[3:] = self.wrench_weight * self.moment_weight
         self.alpha = Objective.zeros("alpha", 1, n, self.alpha_weight)
-        self.reg = Objective("wrench_regularization", np.eye(n), np.zeros(n), np.full(n, 0.0))
-        self.reg.weight[:] = self.regularization
-        hx, hy = self.model.robot.sole_half_size()
-        half = (hx - self.cone.cop_margin, hy - self.cone.cop_margin)
-        yaw = "caron" if self.cone.yaw_moment else "none"
-        self.cones = [
-            ContactWrenchCone(
-                self.layout, i, half, self.cone.mu, self.cone.n_facets, self.cone.f_min, yaw=yaw
-            )
-            for i in range(n_feet)
-        ]
+        weights = np.full(n, self.regularization)
+        self.reg = Objective("wrench_regularization", np.eye(n), np.zeros(n), weights)
+        self.cones = make_cones(self.layout, self.model, self.cone)
         self.assembler = QpAssembler(
             self.layout,
             objectives=[self.wrench, self.alpha, self.reg],
@@ -176,13 +215,11 @@ class WrenchQp:
     ) -> StrategyResult:
         """Joint torques (see module docstring)."""
         com = model.com
-        for i, cone in enumerate(self.cones):
-            cone.update(model)  # ground frame at the sole's yaw
+        update_cones(self.cones, self.cone, model, balance, contacts)
+        for i, on in enumerate(contacts.stance):
             block = self.layout.wrench(i)
-            cone.set_active(contacts.stance[i])
-            cone.set_normal_force_bounds(stance_min_force(self.cone, model, contacts))
             origin = model.sole_placements_world[i].translation
-            if contacts.stance[i]:
+            if on:
                 self.wrench.A[:, block] = wrench_about_point_matrix(origin, com)
             else:  # out of the total: the regularisation holds it at exactly zero
                 self.wrench.A[:, block] = 0.0
@@ -207,7 +244,5 @@ class WrenchQp:
         clipped = np.clip(tau, -self.limits, self.limits)
         if np.any(clipped != tau):
             self.clipped_ticks += 1
-        fz = wrenches[:, 2]
-        total = float(fz.sum())
-        applied = fz / total if total > 0.0 else alpha
+        applied = vertical_shares(wrenches, alpha)
         return StrategyResult(tau=clipped, wrench_feet_world=wrenches, alpha=applied)

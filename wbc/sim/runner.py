@@ -15,19 +15,26 @@ from pathlib import Path
 
 import numpy as np
 
-from wbc.config.scenario import Scenario
+from wbc.config.scenario import ControllerConfig, Scenario
 from wbc.config.task_stack import check_frames
 from wbc.exceptions import ModelError
 from wbc.model.robot import Robot, load_robot
 from wbc.model.robot_model import RobotModel
 from wbc.model.stance import compute_stance
-from wbc.plant.mujoco_plant import MujocoPlant
+from wbc.plant.mujoco_plant import MujocoPlant, PlantState
 from wbc.plant.push import Push
 from wbc.report.fig7 import plot_fig7
-from wbc.sim.controllers import BalanceRun, make_controller
+from wbc.sim.controllers import BalanceRun, ScenarioController, make_controller
 from wbc.sim.recorder import Recorder
 
-__all__ = ["RunSummary", "build_plant", "default_out_dir", "run_scenario"]
+__all__ = [
+    "PreparedRun",
+    "RunSummary",
+    "build_plant",
+    "default_out_dir",
+    "prepare_run",
+    "run_scenario",
+]
 
 LOG_FILE = "log.csv"
 #: Support polygon of each phase, one JSON line whenever it changes (for Fig. 7 (c)).
@@ -132,6 +139,49 @@ def build_plant(scenario: Scenario, robot: Robot) -> MujocoPlant:
     return plant
 
 
+@dataclass
+class PreparedRun:
+    """A scenario ready to tick: robot, plant settled in its stance, model and controller.
+
+    Attributes:
+        robot: the loaded robot.
+        plant: the MuJoCo plant, reset to the stance and settled with the run's controller.
+        model: the controller's robot model.
+        controller: the scenario's controller (plans and phases reset after settling).
+        state: the plant state the run starts from.
+    """
+
+    robot: Robot
+    plant: MujocoPlant
+    model: RobotModel
+    controller: ScenarioController
+    state: PlantState
+
+
+def prepare_run(
+    scenario: Scenario, controller_config: ControllerConfig | None = None
+) -> PreparedRun:
+    """Build and settle everything ``scenario`` needs; ``controller_config`` replaces its
+    ``controller`` section (another solver or priority, for a benchmark).
+
+    Raises:
+        ConfigError: a push body or a task-stack frame the robot does not have (at its YAML line).
+    """
+    robot = load_robot(scenario.robot)
+    # Frames named by the task stack, at their YAML line: base_orientation orients a frame
+    # fixed to the root (free-flyer) body, so those are the allowed values.
+    check_frames(scenario, [f.name for f in robot.pin_model.frames if f.parentJoint == 1])
+    stance = compute_stance(robot, width=scenario.stance.width, stagger=scenario.stance.stagger)
+    plant = build_plant(scenario, robot)
+    model = RobotModel(robot)
+    config = controller_config if controller_config is not None else scenario.controller
+    controller = make_controller(config, model, stance.q[model.actuated_v + 1])
+    state = plant.reset(stance.q, settle_time=scenario.stance.settle_time, hold=controller.compute)
+    if isinstance(controller, BalanceRun):
+        controller.controller.reset()  # the run starts with no plan and double support
+    return PreparedRun(robot, plant, model, controller, state)
+
+
 _COLUMNS_STATE = (
     "t",
     "base_x",
@@ -165,18 +215,10 @@ def _polygon_changed(polygon: np.ndarray, last: np.ndarray | None, tol: float = 
 
 def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
     """Run ``scenario``; write ``log.csv`` into ``out_dir`` (a fresh ``runs/...`` if None)."""
-    robot = load_robot(scenario.robot)
-    # Frames named by the task stack, at their YAML line: base_orientation orients a frame
-    # fixed to the root (free-flyer) body, so those are the allowed values.
-    check_frames(scenario, [f.name for f in robot.pin_model.frames if f.parentJoint == 1])
-    stance = compute_stance(robot, width=scenario.stance.width, stagger=scenario.stance.stagger)
-    plant = build_plant(scenario, robot)
-    model = RobotModel(robot)
-    controller = make_controller(scenario.controller, model, stance.q[model.actuated_v + 1])
+    prepared = prepare_run(scenario)
+    robot, plant, model = prepared.robot, prepared.plant, prepared.model
+    controller, state = prepared.controller, prepared.state
     control = controller.compute
-    state = plant.reset(stance.q, settle_time=scenario.stance.settle_time, hold=control)
-    if isinstance(controller, BalanceRun):
-        controller.controller.reset()  # the run starts with no plan and double support
     out = out_dir if out_dir is not None else default_out_dir(scenario)
     joints = robot.description.joint_names
     columns = (

@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from wbc.balance.layer import BalanceParams
+from wbc.config.balance import BalanceParams
 from wbc.control.balance_controller import BalanceController
 from wbc.distribution.alpha_split import AlphaSplit
 from wbc.model.robot import load_robot
@@ -31,15 +31,15 @@ def main() -> None:
     plant = MujocoPlant(robot)
     model = RobotModel(robot)
     controller = BalanceController(model, AlphaSplit(), BalanceParams(t_s=0.4))
-    state = plant.reset(stance.q, settle_time=0.2, hold=controller.compute)
+    plant.reset(stance.q, settle_time=0.2, hold=controller.compute)
     controller.reset()
     times = np.empty(args.ticks)
     clock = time.perf_counter_ns
     for k in range(args.ticks):
         t0 = clock()
-        tau = controller.compute(state)
+        tau = controller.compute(plant.measure())
         times[k] = (clock() - t0) * 1e-6
-        state = plant.step(tau)
+        plant.step(tau)
     print(
         f"balance tick (exo12, alpha_split, double support): median {np.median(times):.2f} ms, "
         f"p95 {np.percentile(times, 95):.2f} ms, max {times.max():.2f} ms, ticks={args.ticks}"

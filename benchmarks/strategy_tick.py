@@ -40,19 +40,19 @@ def run(robot: str, strategy: str, seconds: float, solver: str | None, priority:
     if updates:
         controller_config = controller_config.model_copy(update=updates)
     prepared = prepare_run(scenario, controller_config)
-    plant, run_, state = prepared.plant, prepared.controller, prepared.state
+    plant, run_ = prepared.plant, prepared.controller
     assert isinstance(run_, BalanceRun)
     ticks = round(seconds / scenario.control.period)
     total, solve = np.empty(ticks), np.full(ticks, np.nan)
     clock = time.perf_counter
     for k in range(ticks):
         t0 = clock()
-        tau = run_.compute(state)
+        tau = run_.compute(plant.measure())
         total[k] = clock() - t0
         solution = getattr(run_.controller.strategy, "last_solution", None)
         if solution is not None:
             solve[k] = solution.solve_time
-        state = plant.step(tau)
+        plant.step(tau)
     return total, solve
 
 

@@ -8,6 +8,7 @@ import pytest
 from conftest import get_robot, make_standing
 
 from wbc.exceptions import ModelError, SimulationDiverged
+from wbc.model.measurement import Measurement
 from wbc.model.registry import robot_names
 from wbc.model.stance import compute_stance
 from wbc.plant.mujoco_plant import MujocoPlant
@@ -161,3 +162,29 @@ def test_contact_wrenches_match_mj_contact_force(name: str) -> None:
             expected[foot[0], :3] += f_world
             expected[foot[0], 3:] += np.cross(contact.pos - origin, f_world)
         np.testing.assert_allclose(state.contacts.wrench_feet_world, expected, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_measure_is_the_state_without_mujoco_types(name: str) -> None:
+    """``measure()`` = (t, q, v, per-foot normal force) of ``state()``, frozen, Pinocchio sizes."""
+    standing = make_standing(name, settle=0.3)
+    standing.run(0.05)
+    plant, state = standing.plant, standing.plant.state()
+    measurement = plant.measure()
+    assert isinstance(measurement, Measurement)
+    assert measurement.t == state.t
+    np.testing.assert_array_equal(measurement.q, state.q)
+    np.testing.assert_array_equal(measurement.v, state.v)
+    np.testing.assert_array_equal(measurement.foot_normal_forces, state.contacts.normal_force)
+    from_state = state.measurement()
+    for field in ("q", "v", "foot_normal_forces"):
+        np.testing.assert_array_equal(getattr(from_state, field), getattr(measurement, field))
+    pin_model = standing.robot.pin_model
+    assert measurement.q.shape == (pin_model.nq,) and measurement.v.shape == (pin_model.nv,)
+    # Standing: the feet carry the weight.
+    weight = standing.model.mass * 9.81
+    assert measurement.foot_normal_forces.sum() == pytest.approx(weight, rel=0.02)
+    for value in vars(measurement).values():
+        assert type(value).__module__.split(".")[0] not in {"mujoco", "wbc"}
+    with pytest.raises(ValueError):
+        measurement.q[0] = 1.0  # read-only: a measurement does not change once taken

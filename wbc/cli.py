@@ -1,7 +1,9 @@
 """The ``wbc`` command line: ``models``, ``validate``, ``run``.
 
 Mistakes in files or arguments are printed as one line on stderr, ``wbc: error: ...``, with exit
-status 2 and no traceback. A simulation that diverges exits with status 1.
+status 2 and no traceback. A simulation that diverges exits with status 1. ``run`` prints the
+run's summary, then draws the figures from the output folder (the paper's Fig. 7 for a
+balance-controller run, :func:`wbc.report.fig7.plot_fig7`): the runner itself draws nothing.
 """
 
 from __future__ import annotations
@@ -10,8 +12,12 @@ import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from wbc.exceptions import ConfigError, ModelError, WbcError
+
+if TYPE_CHECKING:
+    from wbc.config.scenario import Scenario
 
 __all__ = ["main"]
 
@@ -48,11 +54,18 @@ def _cmd_models(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cmd_validate(args: argparse.Namespace) -> int:
+def _load(path: str) -> Scenario:
+    """A scenario file, its robot checked against the registry, its solver against qpsolvers."""
     from wbc.config.scenario import load_scenario
+    from wbc.model.registry import robot_names
+    from wbc.qp.solve import installed_solvers
 
+    return load_scenario(path, robots=robot_names(), solvers=installed_solvers())
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
     for path in args.files:
-        scenario = load_scenario(path)
+        scenario = _load(path)
         print(
             f"{path}: ok ({scenario.robot}, {scenario.duration:g} s, "
             f"{len(scenario.pushes)} push{'es' if len(scenario.pushes) != 1 else ''}, "
@@ -62,15 +75,19 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from wbc.config.scenario import load_scenario
+    from wbc.report.fig7 import plot_fig7
     from wbc.sim.runner import default_out_dir, run_scenario
 
-    scenario = load_scenario(args.file)
+    scenario = _load(args.file)
     out = Path(args.out) if args.out else default_out_dir(scenario)
     print(f"wbc run {args.file}: output folder {out}", flush=True)
     summary = run_scenario(scenario, out)
     for line in summary.lines():
         print(line)
+    if summary.sz_ratio is not None:  # a balance-controller run: the paper's Fig. 7 from its log
+        out_dir = summary.log_path.parent
+        for path in plot_fig7(out_dir, summary.push_windows, summary.sz_ratio):
+            print(f"figure        {path}")
     return 0
 
 

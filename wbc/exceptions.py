@@ -10,6 +10,7 @@ __all__ = [
     "ConfigError",
     "InfeasibleProblem",
     "ModelError",
+    "ReferenceNotSet",
     "SimulationDiverged",
     "SolverError",
     "WbcError",
@@ -33,6 +34,15 @@ class ModelError(WbcError):
 
 class InfeasibleProblem(WbcError):
     """A QP has no solution under its constraints."""
+
+
+class ReferenceNotSet(WbcError):
+    """A task was updated before its reference was ever set.
+
+    Every task of :mod:`wbc.tasks` follows one policy: :meth:`~wbc.tasks.base.Task.update` of an
+    active task raises this until the task's ``set_reference(...)`` has been called once (with
+    no arguments where each task documents a neutral reference: hold, zero or upright).
+    """
 
 
 class SolverError(WbcError):

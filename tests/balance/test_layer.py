@@ -15,8 +15,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from wbc.balance.cases import BalanceCase
-from wbc.balance.layer import BalanceLayer, BalanceOutput, BalanceParams, FeetState
+from wbc.balance.layer import BalanceLayer, BalanceOutput, FeetState
 from wbc.balance.support import sole_corners
+from wbc.config.balance import BalanceParams
 
 MASS, Z, G = 70.0, 0.9, 9.81
 W0 = math.sqrt(G / Z)

@@ -14,7 +14,8 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.spatial import ConvexHull
 
-from wbc.balance.step_planner import StepLimits, plan_step
+from wbc.balance.step_planner import plan_step
+from wbc.config.balance import StepLimits
 
 W0 = math.sqrt(9.81 / 0.9)
 HALF = np.array([0.1, 0.05])

@@ -8,11 +8,13 @@ from __future__ import annotations
 
 import textwrap
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Literal
 
 import pytest
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import Field, ValidationError, field_validator
 
+from wbc.cli import main
+from wbc.config.fields import Name, PositiveFloat, Record, integer, tagged_union
 from wbc.config.scenario import (
     ControlConfig,
     FallConfig,
@@ -21,12 +23,12 @@ from wbc.config.scenario import (
     PushConfig,
     Scenario,
     StanceConfig,
-    known_robot_names,
     load_scenario,
 )
 from wbc.config.validation import validate
 from wbc.config.yaml_source import ConfigSource, format_key_path, load_yaml
 from wbc.exceptions import ConfigError
+from wbc.model.registry import robot_names
 
 ROBOTS = ("exo12", "talos_legs")
 
@@ -151,11 +153,14 @@ def test_yaml12_exponent_floats_are_numbers(tmp_path: Path) -> None:
     assert load_scenario(path, robots=ROBOTS).control.period == 0.001
 
 
-def test_registry_robots_are_accepted_by_default(tmp_path: Path) -> None:
-    names = known_robot_names()
+def test_registry_robots_are_accepted_by_the_cli(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    names = robot_names()
     assert "exo12" in names
-    scenario = load_scenario(write(tmp_path, f"robot: {names[0]}\nduration: 1.0\n"))
-    assert scenario.robot == names[0]
+    path = write(tmp_path, f"robot: {names[0]}\nduration: 1.0\n")
+    assert main(["validate", str(path)]) == 0
+    assert f"{path}: ok ({names[0]}," in capsys.readouterr().out
 
 
 def test_end_of_push_may_coincide_with_end_of_scenario(tmp_path: Path) -> None:
@@ -310,12 +315,14 @@ def test_unknown_robot_lists_robots(tmp_path: Path) -> None:
     )
 
 
-def test_unknown_robot_lists_the_registry_by_default(tmp_path: Path) -> None:
+def test_unknown_robot_lists_the_registry_in_the_cli(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     path = write(tmp_path, VALID.replace("robot: exo12", "robot: exo13"))
-    message = load_error(path, robots=None)
-    assert message == (
-        f"{path}:{line_of(path, 'robot:')}: robot: 'exo13' is not a robot; "
-        f"allowed: {', '.join(known_robot_names())}"
+    assert main(["validate", str(path)]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"wbc: error: {path}:{line_of(path, 'robot:')}: robot: 'exo13' is not a robot; "
+        f"allowed: {', '.join(robot_names())}"
     )
 
 
@@ -497,10 +504,9 @@ def test_merge_keys_are_not_duplicates(tmp_path: Path) -> None:
 # --- validate() on other schemas: optional, list and union sub-models ----------------------------
 
 
-class _Leaf(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class _Leaf(Record):
     kind: Literal["leaf"] = "leaf"
-    gain: Annotated[float, Field(gt=0)] = 1.0
+    gain: PositiveFloat = 1.0
 
     @field_validator("gain")
     @classmethod
@@ -510,17 +516,17 @@ class _Leaf(BaseModel):
         return value
 
 
-class _Branch(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class _Branch(Record):
     kind: Literal["branch"]
-    depth: int = 1
+    depth: integer() = 1
 
 
-class _Tree(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+class _Tree(Record):
     optional: _Leaf | None = None
-    items: list[Annotated[_Leaf | _Branch, Field(discriminator="kind")]] = []
-    table: dict[str, _Leaf] = {}
+    items: list[tagged_union("kind", {"leaf": _Leaf, "branch": _Branch}, default=None)] = Field(
+        default_factory=list
+    )
+    table: dict[Name, _Leaf] = Field(default_factory=dict)
 
 
 @pytest.mark.parametrize(

@@ -17,21 +17,17 @@ import qpsolvers
 from pydantic import ValidationError
 
 from wbc.cli import main
-from wbc.config.scenario import BalanceControllerConfig, Scenario, load_scenario
-from wbc.config.task_stack import (
-    QP_STRATEGIES,
+from wbc.config.cone import ConeParams
+from wbc.config.constraints import WbcQpConstraints, WrenchQpConstraints
+from wbc.config.scenario import Scenario, check_frames, load_scenario
+from wbc.config.strategies import (
     STRATEGIES,
-    STRATEGY_KEYS,
-    ComTaskConfig,
-    ContactWrenchConeConfig,
-    PostureTaskConfig,
-    WbcQpConstraintsConfig,
-    WbcQpTasksConfig,
-    WrenchQpConstraintsConfig,
-    WrenchQpTasksConfig,
-    check_frames,
-    resolve_solver,
+    AlphaSplitConfig,
+    WbcQpConfig,
+    WrenchQpConfig,
+    resolve_solver_name,
 )
+from wbc.config.tasks import ComTaskParams, PostureTaskParams, WbcQpTasks, WrenchQpTasks
 from wbc.config.validation import validate
 from wbc.config.yaml_source import ConfigSource, load_yaml
 from wbc.exceptions import ConfigError
@@ -151,56 +147,60 @@ def cli_error(path: Path, capsys: pytest.CaptureFixture[str]) -> str:
 # --- defaults by strategy ------------------------------------------------------------------------
 
 
+RECORDS = {"alpha_split": AlphaSplitConfig, "wrench_qp": WrenchQpConfig, "wbc_qp": WbcQpConfig}
+
+
 def test_alpha_split_default_takes_no_qp_keys() -> None:
-    config = BalanceControllerConfig()
+    config = AlphaSplitConfig()
     assert config.strategy == "alpha_split"
-    assert (config.solver, config.priority, config.tasks, config.constraints) == (None,) * 4
+    assert set(AlphaSplitConfig.model_fields) == {"type", "strategy", "icp", "stepping"}
 
 
 def test_wbc_qp_defaults() -> None:
-    config = BalanceControllerConfig(strategy="wbc_qp")
+    config = WbcQpConfig()
     assert config.solver == "proxqp"
     assert config.priority == "weighted"
-    assert isinstance(config.tasks, WbcQpTasksConfig)
-    assert isinstance(config.constraints, WbcQpConstraintsConfig)
+    assert isinstance(config.tasks, WbcQpTasks)
+    assert isinstance(config.constraints, WbcQpConstraints)
     assert config.tasks.model_dump() == WBC_QP_TASKS
     assert config.constraints.model_dump() == WBC_QP_CONSTRAINTS
 
 
 def test_wrench_qp_defaults() -> None:
-    config = BalanceControllerConfig(strategy="wrench_qp")
+    config = WrenchQpConfig()
     assert config.solver == "proxqp"
-    assert config.priority is None
-    assert isinstance(config.tasks, WrenchQpTasksConfig)
-    assert isinstance(config.constraints, WrenchQpConstraintsConfig)
+    assert "priority" not in WrenchQpConfig.model_fields
+    assert isinstance(config.tasks, WrenchQpTasks)
+    assert isinstance(config.constraints, WrenchQpConstraints)
     assert config.tasks.model_dump() == WRENCH_QP_TASKS
     assert config.constraints.model_dump() == {"contact_wrench_cone": CONE}
 
 
-def test_strategy_keys_table() -> None:
-    assert set(STRATEGY_KEYS) == set(STRATEGIES)
-    assert STRATEGY_KEYS["alpha_split"] == ()
-    assert set(QP_STRATEGIES) == {name for name, keys in STRATEGY_KEYS.items() if "solver" in keys}
+def test_each_strategy_record_has_only_its_keys() -> None:
+    assert tuple(RECORDS) == STRATEGIES
+    qp_keys = {"solver", "tasks", "constraints"}
+    assert not qp_keys & set(AlphaSplitConfig.model_fields)
+    assert qp_keys <= set(WrenchQpConfig.model_fields)
+    assert {"priority", *qp_keys} <= set(WbcQpConfig.model_fields)
 
 
 def test_records_are_frozen_and_round_trip() -> None:
-    config = BalanceControllerConfig(strategy="wbc_qp")
-    assert config.tasks is not None
+    config = WbcQpConfig()
     with pytest.raises(ValidationError):
         config.tasks.com.weight = 1.0  # type: ignore[misc]
-    for strategy in STRATEGIES:
-        original = BalanceControllerConfig(strategy=strategy)
-        assert BalanceControllerConfig.model_validate(original.model_dump()) == original
+    for record in RECORDS.values():
+        original = record()
+        assert record.model_validate(original.model_dump()) == original
 
 
 def test_records_built_in_code() -> None:
-    tasks = WbcQpTasksConfig(com=ComTaskConfig(weight=3.0), posture=PostureTaskConfig(kp=1.0))
-    config = BalanceControllerConfig(strategy="wbc_qp", tasks=tasks)
+    tasks = WbcQpTasks(com=ComTaskParams(weight=3.0), posture=PostureTaskParams(kp=1.0))
+    config = WbcQpConfig(tasks=tasks)
     assert config.tasks is tasks
-    assert config.constraints == WbcQpConstraintsConfig()
-    assert WrenchQpConstraintsConfig(contact_wrench_cone=ContactWrenchConeConfig(mu=1.0))
+    assert config.constraints == WbcQpConstraints()
+    assert WrenchQpConstraints(contact_wrench_cone=ConeParams(mu=1.0))
     with pytest.raises(ValidationError):  # the records of another strategy
-        BalanceControllerConfig(strategy="wrench_qp", tasks=tasks)
+        WrenchQpConfig(tasks=tasks)
 
 
 # --- files ---------------------------------------------------------------------------------------
@@ -208,52 +208,50 @@ def test_records_built_in_code() -> None:
 
 def test_wbc_qp_file_overrides_and_keeps_defaults(tmp_path: Path) -> None:
     controller = load_scenario(write(tmp_path, WBC)).controller
-    assert isinstance(controller, BalanceControllerConfig)
+    assert isinstance(controller, RECORDS[controller.strategy])
     tasks, constraints = controller.tasks, controller.constraints
-    assert isinstance(tasks, WbcQpTasksConfig)
-    assert isinstance(constraints, WbcQpConstraintsConfig)
+    assert isinstance(tasks, WbcQpTasks)
+    assert isinstance(constraints, WbcQpConstraints)
     assert controller.priority == "strict"
-    assert tasks.com == ComTaskConfig(weight=50.0, priority=0)
+    assert tasks.com == ComTaskParams(weight=50.0, priority=0)
     assert tasks.posture.model_dump() == {"weight": 0.1, "priority": 2, "kp": 30.0, "kd": 8.0}
     assert tasks.base_orientation.frame == "pelvis"
-    assert tasks.swing_foot == WbcQpTasksConfig().swing_foot
+    assert tasks.swing_foot == WbcQpTasks().swing_foot
     assert constraints.contact_wrench_cone.model_dump() == {**CONE, "mu": 0.5, "n_facets": 8}
     assert constraints.torque_limits.scale == 0.9
-    assert (
-        constraints.joint_acceleration_limits == WbcQpConstraintsConfig().joint_acceleration_limits
-    )
+    assert constraints.joint_acceleration_limits == WbcQpConstraints().joint_acceleration_limits
 
 
 def test_wrench_qp_file(tmp_path: Path) -> None:
     controller = load_scenario(write(tmp_path, WRENCH)).controller
-    assert isinstance(controller, BalanceControllerConfig)
+    assert isinstance(controller, RECORDS[controller.strategy])
     assert controller.solver == "osqp"
-    assert isinstance(controller.tasks, WrenchQpTasksConfig)
+    assert isinstance(controller.tasks, WrenchQpTasks)
     assert controller.tasks.alpha.weight == 0.01
     assert controller.tasks.wrench.weight == 1.0
-    assert isinstance(controller.constraints, WrenchQpConstraintsConfig)
+    assert isinstance(controller.constraints, WrenchQpConstraints)
     assert controller.constraints.contact_wrench_cone.f_min == 10.0
 
 
 def test_empty_sections_get_the_defaults(tmp_path: Path) -> None:
     text = WRENCH.replace("  tasks:\n    alpha: {weight: 0.01}\n", "  tasks:\n")
     controller = load_scenario(write(tmp_path, text)).controller
-    assert isinstance(controller, BalanceControllerConfig)
-    assert controller.tasks == WrenchQpTasksConfig()
+    assert isinstance(controller, RECORDS[controller.strategy])
+    assert controller.tasks == WrenchQpTasks()
 
 
 def test_alpha_split_file(tmp_path: Path) -> None:
     controller = load_scenario(write(tmp_path, ALPHA)).controller
-    assert isinstance(controller, BalanceControllerConfig)
-    assert controller.tasks is None and controller.solver is None
+    assert isinstance(controller, RECORDS[controller.strategy])
+    assert isinstance(controller, AlphaSplitConfig)
     assert controller.icp.k_icp == 50.0
 
 
 @pytest.mark.parametrize("name", ["paper_scenarios.yaml", "exo12_alpha_split.yaml"])
 def test_shipped_alpha_split_files_stay_valid(name: str) -> None:
     controller = load_scenario(ROOT / "tasks" / name).controller
-    assert isinstance(controller, BalanceControllerConfig)
-    assert controller.strategy == "alpha_split" and controller.tasks is None
+    assert isinstance(controller, RECORDS[controller.strategy])
+    assert isinstance(controller, AlphaSplitConfig)
 
 
 @pytest.mark.parametrize("name", PRESETS)
@@ -265,7 +263,7 @@ def test_presets_exist_and_validate(name: str, capsys: pytest.CaptureFixture[str
     scenario = load_scenario(path)
     strategy = next(s for s in STRATEGIES if path.stem.endswith(f"_{s}"))
     assert scenario.robot == path.stem.removesuffix(f"_{strategy}")
-    assert isinstance(scenario.controller, BalanceControllerConfig)
+    assert isinstance(scenario.controller, RECORDS[scenario.controller.strategy])
     assert scenario.controller.strategy == strategy
     assert scenario.name == path.stem
 
@@ -309,10 +307,10 @@ def test_talos_presets_push_at_a_fifth_of_the_papers_forces() -> None:
 
 def test_solver_alias_resolves_to_the_qpsolvers_name(tmp_path: Path) -> None:
     controller = load_scenario(write(tmp_path, WBC.replace("proxqp", "proxsuite"))).controller
-    assert isinstance(controller, BalanceControllerConfig)
+    assert isinstance(controller, RECORDS[controller.strategy])
     assert controller.solver == "proxqp"
-    assert resolve_solver("proxsuite", ["proxqp"]) == "proxqp"
-    assert BalanceControllerConfig(strategy="wrench_qp", solver="proxsuite").solver == "proxqp"
+    assert resolve_solver_name("proxsuite", ("proxqp",)) == "proxqp"
+    assert WrenchQpConfig(solver="proxsuite").solver == "proxqp"
 
 
 def test_unknown_solver_lists_the_installed_ones(
@@ -682,8 +680,8 @@ def test_check_frames_accepts(tmp_path: Path, text: str) -> None:
 
 
 def test_check_frames_on_a_scenario_built_in_code() -> None:
-    tasks = WbcQpTasksConfig.model_validate({"base_orientation": {"frame": "torso"}})
-    controller = BalanceControllerConfig(strategy="wbc_qp", tasks=tasks)
+    tasks = WbcQpTasks.model_validate({"base_orientation": {"frame": "torso"}})
+    controller = WbcQpConfig(tasks=tasks)
     scenario = Scenario(name="coded", robot="exo12", duration=1.0, controller=controller)
     with pytest.raises(ConfigError, match=r"^<scenario coded>: controller\.tasks\.base_"):
         check_frames(scenario, FRAMES)
@@ -697,7 +695,7 @@ def test_reading_an_alpha_split_file_imports_no_numerics() -> None:
         "import sys\n"
         "from wbc.config import load_scenario\n"
         f"load_scenario({str(ROOT / 'tasks' / 'exo12_alpha_split.yaml')!r}, robots=['exo12'])\n"
-        "import wbc.config.task_stack\n"
+        "import wbc.config\n"
         "bad = sorted(m for m in ('numpy', 'pinocchio', 'qpsolvers') if m in sys.modules)\n"
         "print(','.join(bad))\n"
     )

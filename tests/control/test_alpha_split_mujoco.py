@@ -21,9 +21,9 @@ import pytest
 from conftest import get_robot
 
 from wbc.balance.cases import BalanceCase
-from wbc.balance.layer import BalanceParams
 from wbc.balance.polygon import ConvexPolygon
 from wbc.balance.support import sole_corners
+from wbc.config.balance import BalanceParams
 from wbc.control.balance_controller import BalanceController
 from wbc.distribution.alpha_split import AlphaSplit
 from wbc.model.robot_model import RobotModel
@@ -48,7 +48,7 @@ def run() -> dict[str, object]:
     half = robot.sole_half_size()
     rows: list[dict[str, object]] = []
     for _ in range(2000):
-        tau = controller.compute(state)
+        tau = controller.compute(plant.measure())
         b = controller.last_balance
         r = controller.last_result
         assert b is not None and r is not None

@@ -25,10 +25,10 @@ import numpy as np
 import pytest
 
 from wbc.balance.cases import BalanceCase
+from wbc.balance.contact_plan import Phase
 from wbc.balance.polygon import ConvexPolygon
 from wbc.balance.support import sole_corners
 from wbc.config.scenario import load_scenario
-from wbc.control.stepping import Phase
 from wbc.sim.controllers import BalanceRun
 from wbc.sim.runner import prepare_run
 
@@ -70,7 +70,7 @@ def trace() -> Trace:
             sole_corners(plant.data.site_xpos[s], plant.data.site_xmat[s].reshape(3, 3), half)
             for s in sites
         ]
-        tau = run.compute(state)
+        tau = run.compute(plant.measure())
         b, c = controller.last_balance, controller.last_contacts
         assert b is not None and c is not None
         if b.plan is not None and (not out.plans or out.plans[-1] is not b.plan):

@@ -21,9 +21,10 @@ import pytest
 from conftest import get_robot
 
 from wbc.balance.cases import BalanceCase
-from wbc.balance.layer import BalanceParams
+from wbc.balance.contact_plan import Phase
+from wbc.config.balance import BalanceParams
+from wbc.config.stepping import SteppingParams
 from wbc.control.balance_controller import BalanceController
-from wbc.control.stepping import Phase, SteppingParams
 from wbc.distribution.alpha_split import AlphaSplit
 from wbc.model.robot_model import RobotModel
 from wbc.model.stance import compute_stance
@@ -47,7 +48,7 @@ def run(request: pytest.FixtureRequest) -> dict[str, object]:
     plans, touchdowns, swing_heights = [], [], []
     fallen = False
     for _ in range(3500):
-        tau = controller.compute(state)
+        tau = controller.compute(plant.measure())
         b, c = controller.last_balance, controller.last_contacts
         assert b is not None and c is not None
         if b.plan is not None and (not plans or plans[-1] is not b.plan):

@@ -21,8 +21,8 @@ import numpy as np
 import pytest
 
 from wbc.balance.cases import BalanceCase
+from wbc.balance.contact_plan import Phase
 from wbc.config.scenario import load_scenario
-from wbc.control.stepping import Phase
 from wbc.sim.controllers import BalanceRun
 from wbc.sim.runner import prepare_run
 
@@ -77,7 +77,7 @@ def _run(name: str) -> Run:
         duration=scenario.duration,
     )
     for _ in range(round(scenario.duration / scenario.control.period)):
-        tau = run.compute(state)
+        tau = run.compute(plant.measure())
         b, c = controller.last_balance, controller.last_contacts
         out.tau.append(tau.copy())
         out.icp_error.append(float(np.linalg.norm(b.icp - b.icp_d)))
@@ -104,7 +104,7 @@ def _run(name: str) -> Run:
             break
     out.t_end = state.t
     out.steps = controller.stepping.steps_taken
-    constraints = scenario.controller.constraints
+    constraints = getattr(scenario.controller, "constraints", None)  # alpha_split has none
     if constraints is not None:
         out.mu = constraints.contact_wrench_cone.mu
     out.clipped_ticks = getattr(controller.strategy, "clipped_ticks", None)

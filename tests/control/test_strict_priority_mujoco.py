@@ -36,7 +36,7 @@ def test_strict_priority_keeps_exo12_up_through_push_1() -> None:
     limits = robot.torque_limits()
     cases = []
     for _ in range(2500):  # 2.5 s: push 1 at t = 1.0 s for 0.15 s
-        tau = run.compute(state)
+        tau = run.compute(plant.measure())
         worst_tau = max(worst_tau, float(np.max(np.abs(tau) / limits)))
         cases.append(run.controller.last_balance.case)
         poses = [

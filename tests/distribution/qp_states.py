@@ -9,9 +9,9 @@ import numpy as np
 import pinocchio as pin
 from conftest import get_robot
 
+from wbc.balance.contact_plan import ContactPlan, Phase, SwingTarget
 from wbc.balance.layer import BalanceLayer, BalanceOutput
 from wbc.control.balance_controller import BalanceController
-from wbc.control.stepping import ContactPlan, Phase, SwingTarget
 from wbc.distribution.alpha_split import AlphaSplit
 from wbc.model.robot_model import RobotModel
 from wbc.model.stance import compute_stance

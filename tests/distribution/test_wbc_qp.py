@@ -21,15 +21,20 @@ import pytest
 import qpsolvers
 from qp_states import TickInputs, ground_frame, make_inputs
 
-from wbc.distribution.wbc_qp import WbcQp
+from wbc.config.strategies import WbcQpConfig
+from wbc.distribution.wbc_qp import WbcQp, build_wbc_qp
 from wbc.model.description import SOLE_FRAMES
 
 CASES = [(r, s) for r in ("exo12", "talos_legs") for s in (False, True)]
 SOLVERS = [s for s in ("daqp", "proxqp", "quadprog", "osqp") if s in qpsolvers.available_solvers]
 
 
+def _build(inputs: TickInputs, **config: object) -> WbcQp:
+    return build_wbc_qp(WbcQpConfig.model_validate(config), inputs.model, inputs.q_ref)
+
+
 def _solve(inputs: TickInputs, solver: str = "daqp", priority: str = "weighted") -> WbcQp:
-    strategy = WbcQp(inputs.model, inputs.q_ref, solver=solver, priority=priority)
+    strategy = _build(inputs, solver=solver, priority=priority)
     strategy.compute(inputs.model, inputs.balance, inputs.contacts)
     return strategy
 
@@ -60,7 +65,7 @@ def _independent_dynamics_residual(inputs: TickInputs, x: np.ndarray, strategy: 
 def test_solution_satisfies_dynamics_contacts_cones_and_limits(robot: str, single: bool) -> None:
     inputs = make_inputs(robot, single)
     strategy = _solve(inputs)
-    x = strategy._x
+    x = strategy.formulation.x
     dyn = _independent_dynamics_residual(inputs, x, strategy)
     print(f"{robot} {'single' if single else 'double'} support: dynamics residual {dyn:.2e}")
     assert dyn < 1e-8
@@ -71,7 +76,7 @@ def test_solution_satisfies_dynamics_contacts_cones_and_limits(robot: str, singl
         if not on:
             assert np.all(np.abs(w) < 1e-9)
             continue
-        contact = strategy.contacts[i]
+        contact = strategy.formulation.contacts[i].task
         np.testing.assert_allclose(
             model.J_soles[i] @ dv + model.sole_drifts[i], contact.desired, atol=1e-8
         )
@@ -95,7 +100,7 @@ def test_every_solver_solves_the_controllers_qp(robot: str, single: bool, solver
     inputs = make_inputs(robot, single)
     reference = _solve(inputs, "daqp")
     strategy = _solve(inputs, solver)
-    x, x_ref = strategy._x, reference._x
+    x, x_ref = strategy.formulation.x, reference.formulation.x
     problem = strategy.assembler.assemble()
     f, f_ref = problem.objective(x), problem.objective(x_ref)
     gap = abs(f - f_ref) / max(1.0, abs(f_ref))
@@ -119,35 +124,39 @@ def test_strict_priority_keeps_the_top_level(robot: str, single: bool, solver: s
     inputs = make_inputs(robot, single)
     weighted = _solve(inputs, "daqp", "weighted")
     strict = _solve(inputs, solver, "strict")
-    top = [t.objective for t in strict.task_list if t.priority == 0]
+    top = [t.objective for t in strict.formulation.tasks if t.priority == 0]
+    x_strict, x_weighted = strict.formulation.x, weighted.formulation.x
 
     def cost(x: np.ndarray) -> float:
         return sum(o.cost(x) for o in top)
 
     print(
-        f"{robot} {solver}: top-level cost strict {cost(strict._x):.3e}, "
-        f"weighted {cost(weighted._x):.3e}"
+        f"{robot} {solver}: top-level cost strict {cost(x_strict):.3e}, "
+        f"weighted {cost(x_weighted):.3e}"
     )
-    assert cost(strict._x) <= cost(weighted._x) + 1e-9
-    assert _independent_dynamics_residual(inputs, strict._x, strict) < 1e-8
-    assert not np.allclose(strict._x, weighted._x)
+    assert cost(x_strict) <= cost(x_weighted) + 1e-9
+    assert _independent_dynamics_residual(inputs, x_strict, strict) < 1e-8
+    assert not np.allclose(x_strict, x_weighted)
 
 
 @pytest.mark.parametrize("robot", ["exo12", "talos_legs"])
 def test_joint_acceleration_limits_bound_the_solution(robot: str) -> None:
     """A tight joint-acceleration bound is met; without torque limits τ may exceed them."""
     inputs = make_inputs(robot, single_support=True)
-    free = WbcQp(inputs.model, inputs.q_ref, solver="daqp")
+    free = _build(inputs, solver="daqp")
     free.compute(inputs.model, inputs.balance, inputs.contacts)
     joints = inputs.model.actuated_v
-    unbounded = float(np.max(np.abs(free._x[free.layout.slice("dv")][joints])))
+    unbounded = float(np.max(np.abs(free.formulation.x[free.layout.slice("dv")][joints])))
     bound = 0.5 * unbounded
-    limited = WbcQp(inputs.model, inputs.q_ref, solver="daqp", joint_acceleration_limit=bound)
+    acceleration_limits = {"enabled": True, "max": bound}
+    limited = _build(
+        inputs, solver="daqp", constraints={"joint_acceleration_limits": acceleration_limits}
+    )
     limited.compute(inputs.model, inputs.balance, inputs.contacts)
-    dv = limited._x[limited.layout.slice("dv")]
+    dv = limited.formulation.x[limited.layout.slice("dv")]
     print(f"{robot}: max |v̇_j| {unbounded:.1f} free, {np.max(np.abs(dv[joints])):.1f} bounded")
     assert np.all(np.abs(dv[joints]) <= bound + 1e-8)
-    assert _independent_dynamics_residual(inputs, limited._x, limited) < 1e-8
-    no_limits = WbcQp(inputs.model, inputs.q_ref, solver="daqp", torque_scale=None)
+    assert _independent_dynamics_residual(inputs, limited.formulation.x, limited) < 1e-8
+    no_limits = _build(inputs, solver="daqp", constraints={"torque_limits": {"enabled": False}})
     no_limits.compute(inputs.model, inputs.balance, inputs.contacts)
     assert np.all(np.isinf(no_limits.assembler.lb[no_limits.layout.slice("tau")]))

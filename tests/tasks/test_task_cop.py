@@ -7,7 +7,7 @@ import pytest
 from conftest import get_robot
 from manifold_fd import random_state
 
-from wbc.exceptions import WbcError
+from wbc.exceptions import ReferenceNotSet, WbcError
 from wbc.model.robot_model import RobotModel
 from wbc.qp.layout import VariableLayout
 from wbc.tasks import CopTask
@@ -37,8 +37,8 @@ def setup():
 
 def test_residual_vanishes_exactly_at_the_brute_force_cop(setup, rng) -> None:
     model, layout = setup
-    task = CopTask(layout, weight=[1.0, 2.0])
-    with pytest.raises(WbcError, match="set_reference"):
+    task = CopTask(layout, weight=[1.0, 2.0], priority=0)
+    with pytest.raises(ReferenceNotSet, match="set_reference"):
         task.update(model)
     for _ in range(20):
         q, v = random_state(model.model, rng)  # soles anywhere, tilted
@@ -72,7 +72,7 @@ def test_rows_touch_only_the_wrench_blocks(setup, rng) -> None:
     model, layout = setup
     q, v = random_state(model.model, rng)
     model.update(q, v)
-    task = CopTask(layout)
+    task = CopTask(layout, weight=1.0, priority=0)
     task.set_reference([0.0, 0.0])
     A = task.update(model).A
     assert not np.any(A[:, layout.slice("dv")]) and not np.any(A[:, layout.slice("tau")])
@@ -83,4 +83,4 @@ def test_rows_touch_only_the_wrench_blocks(setup, rng) -> None:
 
 def test_layout_without_wrenches_is_rejected() -> None:
     with pytest.raises(WbcError, match="no wrench block"):
-        CopTask(VariableLayout([("dv", 18), ("tau", 12)]))
+        CopTask(VariableLayout([("dv", 18), ("tau", 12)]), weight=1.0, priority=0)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 import pinocchio as pin
@@ -36,6 +37,17 @@ from wbc.tasks import (
     PostureTask,
     SwingFootTask,
 )
+from wbc.tasks.base import Task
+
+T = TypeVar("T", bound=Task)
+UNIT = {"weight": 1.0, "priority": 0}  # weight and priority: the Jacobians do not depend on them
+SWING_GAINS = {"kp": 400.0, "kd": 40.0, "kp_rot": 400.0, "kd_rot": 40.0}
+
+
+def _neutral(task: T) -> T:
+    """The task with its neutral reference (``set_reference()``: hold, zero or upright)."""
+    task.set_reference()  # type: ignore[attr-defined]
+    return task
 
 
 @dataclass
@@ -54,18 +66,18 @@ def _cases(model: RobotModel) -> list[Case]:
     mass = model.mass
     cases = [
         Case(
-            ComTask(layout, kp=10.0, kd=2.0),
+            _neutral(ComTask(layout, **UNIT, kp=10.0, kd=2.0)),
             lambda q: fd_jacobian(pm, q, lambda x: brute_force_com(pm, data, x)),
             lambda q, v: brute_force_momentum(pm, data, q, v)[:3] / mass,
         ),
         Case(
-            AngularMomentumTask(layout, gain=5.0),
+            _neutral(AngularMomentumTask(layout, **UNIT, kd=5.0)),
             # L = A_ang(q) v is linear in v: column k is the momentum at v = e_k.
             lambda q: np.array([brute_force_momentum(pm, data, q, e)[3:] for e in np.eye(pm.nv)]).T,
             lambda q, v: brute_force_momentum(pm, data, q, v)[3:],
         ),
         Case(
-            BaseOrientationTask(layout),
+            _neutral(BaseOrientationTask(layout, **UNIT, kp=100.0, kd=20.0, frame=None)),
             lambda q: fd_jacobian(pm, q, lambda x: pin.XYZQUATToSE3(x[:7]).rotation, True),
             lambda q, v: pin.XYZQUATToSE3(q[:7]).rotation @ v[3:6],
         ),
@@ -78,7 +90,7 @@ def _cases(model: RobotModel) -> list[Case]:
     )
     cases.append(
         Case(
-            PostureTask(layout),
+            _neutral(PostureTask(layout, **UNIT, kp=100.0, kd=20.0)),
             lambda q: fd_jacobian(pm, q, lambda x: x[joint_q]),
             lambda q, v: v[joint_v],
         )
@@ -101,9 +113,9 @@ def _cases(model: RobotModel) -> list[Case]:
             pin.forwardKinematics(pm, data, q, v)
             return pin.getFrameVelocity(pm, data, fid, pin.LOCAL_WORLD_ALIGNED).vector
 
-        contact = FootContactTask(layout, foot, kp=30.0, kd=5.0)
-        swing = SwingFootTask(layout, foot)
-        swing.set_target(position=[0.1, 0.2, 0.05], velocity=[0.3, 0.0, 0.1], yaw=0.2)
+        contact = _neutral(FootContactTask(layout, foot, **UNIT, kp=30.0, kd=5.0))
+        swing = SwingFootTask(layout, foot, **UNIT, **SWING_GAINS)
+        swing.set_reference(position=[0.1, 0.2, 0.05], velocity=[0.3, 0.0, 0.1], yaw=0.2)
         cases += [Case(contact, jacobian, twist), Case(swing, jacobian, twist)]
     return cases
 
@@ -161,8 +173,8 @@ def test_linear_momentum_mode_scales_rows_by_the_mass() -> None:
     layout = VariableLayout.inverse_dynamics(model.nv, len(model.actuated_v))
     q, v = random_state(model.model, np.random.default_rng(3))
     model.update(q, v)
-    acceleration = ComTask(layout, kp=4.0, kd=1.0)
-    momentum = ComTask(layout, kp=4.0, kd=1.0, mode="linear_momentum")
+    acceleration = ComTask(layout, **UNIT, kp=4.0, kd=1.0)
+    momentum = ComTask(layout, **UNIT, kp=4.0, kd=1.0, mode="linear_momentum")
     for task in (acceleration, momentum):
         task.set_reference(position=[0.0, 0.0, 0.8], velocity=[0.1, 0.0, 0.0])
         task.update(model)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import TypeVar
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -9,7 +11,7 @@ from conftest import get_robot
 from kinematic_rollout import rollout, solve_accelerations
 from manifold_fd import ROBOTS, brute_force_momentum, random_state
 
-from wbc.exceptions import WbcError
+from wbc.exceptions import ReferenceNotSet, WbcError
 from wbc.model.robot_model import RobotModel
 from wbc.model.stance import compute_stance
 from wbc.qp.layout import VariableLayout
@@ -22,7 +24,18 @@ from wbc.tasks import (
     PostureTask,
     SwingFootTask,
 )
+from wbc.tasks.base import Task
 from wbc.tasks.base_orientation import rotation_z, tilt_error
+
+T = TypeVar("T", bound=Task)
+UNIT = {"weight": 1.0, "priority": 0}
+SWING_GAINS = {"kp": 400.0, "kd": 40.0, "kp_rot": 400.0, "kd_rot": 40.0}
+
+
+def _neutral(task: T) -> T:
+    """The task with its neutral reference (``set_reference()``: hold, zero or upright)."""
+    task.set_reference()  # type: ignore[attr-defined]
+    return task
 
 
 def _setup(name: str = "exo12", seed: int = 0):
@@ -38,16 +51,16 @@ def _yaw(R: np.ndarray) -> float:
 
 
 def _all_acceleration_tasks(layout: VariableLayout) -> list:
-    swing = SwingFootTask(layout, 1)
-    swing.set_target([0.0, -0.1, 0.1], yaw=0.3)
+    swing = SwingFootTask(layout, 1, **UNIT, **SWING_GAINS)
+    swing.set_reference([0.0, -0.1, 0.1], yaw=0.3)
     return [
-        ComTask(layout, kp=[1.0, 2.0, 3.0], kd=0.5),
-        AngularMomentumTask(layout, gain=3.0),
-        BaseOrientationTask(layout),
-        PostureTask(layout),
-        FootContactTask(layout, 0, kp=10.0, kd=1.0),
+        _neutral(ComTask(layout, **UNIT, kp=[1.0, 2.0, 3.0], kd=0.5)),
+        _neutral(AngularMomentumTask(layout, **UNIT, kd=3.0)),
+        _neutral(BaseOrientationTask(layout, **UNIT, kp=100.0, kd=20.0, frame=None)),
+        _neutral(PostureTask(layout, **UNIT, kp=100.0, kd=20.0)),
+        _neutral(FootContactTask(layout, 0, **UNIT, kp=10.0, kd=1.0)),
         swing,
-        AccelerationRegularization(layout),
+        _neutral(AccelerationRegularization(layout, weight=1e-6, priority=0)),
     ]
 
 
@@ -70,7 +83,7 @@ def test_residual_is_task_acceleration_error_and_vanishes_when_met(name: str) ->
 
 def test_com_law_and_hold_reference() -> None:
     model, layout, _, _ = _setup()
-    task = ComTask(layout, kp=[0.0, 0.0, 50.0], kd=[0.0, 0.0, 10.0])
+    task = _neutral(ComTask(layout, **UNIT, kp=[0.0, 0.0, 50.0], kd=[0.0, 0.0, 10.0]))
     task.update(model)
     np.testing.assert_allclose(task.position_ref, model.com)  # holds where it starts
     reference = model.com + np.array([0.1, -0.2, 0.05])
@@ -89,9 +102,9 @@ def test_com_task_brings_the_com_to_its_reference() -> None:
     q0 = compute_stance(robot, width=0.2).q
     model.update(q0, np.zeros(model.nv))
     target = model.com + np.array([0.03, -0.02, -0.04])
-    task = ComTask(layout, kp=100.0, kd=20.0)
+    task = ComTask(layout, **UNIT, kp=100.0, kd=20.0)
     task.set_reference(position=target)
-    posture = PostureTask(layout, weight=1e-4)
+    posture = _neutral(PostureTask(layout, weight=1e-4, priority=0, kp=100.0, kd=20.0))
     error0 = np.linalg.norm(target - model.com)
     rollout(model, q0, np.zeros(model.nv), [task, posture], seconds=0.8)
     assert np.linalg.norm(target - model.com) < 0.02 * error0
@@ -99,7 +112,7 @@ def test_com_task_brings_the_com_to_its_reference() -> None:
 
 def test_angular_momentum_law_damps_toward_reference() -> None:
     model, layout, q, v = _setup(seed=9)
-    task = AngularMomentumTask(layout, gain=[2.0, 3.0, 4.0])
+    task = AngularMomentumTask(layout, **UNIT, kd=[2.0, 3.0, 4.0])
     task.set_reference(momentum=[1.0, 0.0, -1.0], rate=[0.5, 0.0, 0.0])
     task.update(model)
     L = brute_force_momentum(model.model, model.model.createData(), q, v)[3:]
@@ -117,7 +130,7 @@ def test_posture_law_sign_and_convergence() -> None:
     model, layout, q, _ = _setup(seed=2)
     v = np.zeros(model.nv)
     model.update(q, v)
-    task = PostureTask(layout, kp=100.0, kd=20.0)
+    task = PostureTask(layout, **UNIT, kp=100.0, kd=20.0)
     q_j = q[model.actuated_q]
     reference = q_j + np.linspace(-0.1, 0.1, len(q_j))
     task.set_reference(reference)
@@ -130,9 +143,9 @@ def test_posture_law_sign_and_convergence() -> None:
     assert np.max(np.abs(reference - q_end[model.actuated_q])) < 0.02 * error0
 
 
-def test_posture_holds_the_first_configuration_until_given_a_reference() -> None:
+def test_posture_holds_the_first_configuration_until_given_positions() -> None:
     model, layout, q, _ = _setup(seed=3)
-    task = PostureTask(layout, kp=10.0, kd=0.0)
+    task = _neutral(PostureTask(layout, **UNIT, kp=10.0, kd=0.0))
     task.update(model)
     np.testing.assert_allclose(task.positions_ref, q[model.actuated_q])
     np.testing.assert_allclose(task.desired, 0.0, atol=1e-12)
@@ -155,8 +168,8 @@ def test_base_orientation_task_uprights_the_base(yaw: float | None) -> None:
     v = np.zeros(model.nv)
     q[3:7] = pin.Quaternion(pin.exp3(np.array([0.3, -0.2, 1.0]))).coeffs()
     model.update(q, v)
-    task = BaseOrientationTask(layout, kp=100.0, kd=20.0)
-    task.set_target(yaw=yaw)
+    task = BaseOrientationTask(layout, **UNIT, kp=100.0, kd=20.0, frame=None)
+    task.set_reference(yaw=yaw)
     task.update(model)
     # At rest the commanded angular acceleration is kp times the rotation error.
     np.testing.assert_allclose(task.desired, 100.0 * task.error)
@@ -171,22 +184,22 @@ def test_base_orientation_task_uprights_the_base(yaw: float | None) -> None:
 
 def test_base_orientation_target_rotation_and_errors() -> None:
     model, layout, _, _ = _setup(seed=8)
-    task = BaseOrientationTask(layout)
+    task = BaseOrientationTask(layout, **UNIT, kp=100.0, kd=20.0, frame=None)
     target = pin.exp3(np.array([0.1, 0.2, 0.3]))
-    task.set_target(rotation=target)
+    task.set_reference(rotation=target)
     task.update(model)
     np.testing.assert_allclose(task.error, pin.log3(target @ model.base_rotation.T))
     with pytest.raises(WbcError, match="not both"):
-        task.set_target(rotation=target, yaw=0.1)
+        task.set_reference(rotation=target, yaw=0.1)
     with pytest.raises(WbcError, match="rotation"):
-        task.set_target(rotation=2.0 * np.eye(3))
+        task.set_reference(rotation=2.0 * np.eye(3))
 
 
 def test_foot_contact_holds_anchor_and_shares_arrays_with_its_equality() -> None:
     model, layout, q, _ = _setup(seed=1)
     v = np.zeros(model.nv)
     model.update(q, v)
-    task = FootContactTask(layout, 0, kp=100.0, kd=20.0)
+    task = _neutral(FootContactTask(layout, 0, **UNIT, kp=100.0, kd=20.0))
     equality = task.equality()
     assert equality.A is task.objective.A and equality.b is task.objective.b
     task.update(model)
@@ -194,7 +207,7 @@ def test_foot_contact_holds_anchor_and_shares_arrays_with_its_equality() -> None
     anchor = model.sole_placements_world[0].copy()
     anchor.translation = anchor.translation + np.array([0.01, -0.02, 0.01])
     anchor.rotation = pin.exp3(np.array([0.0, 0.05, 0.02])) @ anchor.rotation
-    task.set_anchor(anchor)
+    task.set_reference(anchor)
     task.update(model)
     np.testing.assert_allclose(task.desired[:3], 100.0 * np.array([0.01, -0.02, 0.01]))
     np.testing.assert_allclose(equality.b, task.desired - task.drift)
@@ -217,13 +230,15 @@ def test_swing_foot_task_tracks_its_target(name: str) -> None:
     model.update(q0, np.zeros(model.nv))
     start = model.sole_placements_world[1].translation.copy()
     target = start + np.array([0.05, -0.02, 0.04])
-    swing = SwingFootTask(layout, 1)
-    with pytest.raises(WbcError, match="set_target"):
+    swing = SwingFootTask(layout, 1, **UNIT, **SWING_GAINS)
+    with pytest.raises(ReferenceNotSet, match="set_reference"):
         swing.update(model)
-    swing.set_target(target, yaw=0.1)
-    stance = FootContactTask(layout, 0)  # rigid: zero gains, zero sole acceleration
+    swing.set_reference(target, yaw=0.1)
+    # rigid: zero gains, zero sole acceleration
+    stance = _neutral(FootContactTask(layout, 0, **UNIT, kp=0.0, kd=0.0))
     anchor = model.sole_placements_world[0].copy()
-    posture = PostureTask(layout, weight=1e-6, kp=10.0, kd=5.0)  # soft: must not move the stance
+    # soft: must not move the stance
+    posture = _neutral(PostureTask(layout, weight=1e-6, priority=0, kp=10.0, kd=5.0))
     rollout(model, q0, np.zeros(model.nv), [stance, swing, posture], seconds=0.6)
     np.testing.assert_allclose(stance.desired, 0.0)
     held = model.sole_placements_world[0]
@@ -235,7 +250,7 @@ def test_swing_foot_task_tracks_its_target(name: str) -> None:
 
 def test_life_cycle_inactive_rows_and_validation() -> None:
     model, layout, _, _ = _setup()
-    task = ComTask(layout, weight=[1.0, 2.0, 3.0], kp=1.0)
+    task = _neutral(ComTask(layout, weight=[1.0, 2.0, 3.0], priority=0, kp=1.0))
     task.update(model)
     A_before = task.objective.A.copy()
     assert np.any(A_before)
@@ -248,29 +263,30 @@ def test_life_cycle_inactive_rows_and_validation() -> None:
     np.testing.assert_allclose(task.objective.A, A_before)
     np.testing.assert_allclose(task.weight, [1.0, 2.0, 3.0])
     with pytest.raises(WbcError, match="weight"):
-        ComTask(layout, weight=-1.0)
+        ComTask(layout, weight=-1.0, priority=0)
     with pytest.raises(WbcError, match="weight"):
-        ComTask(layout, weight=[1.0, 2.0])
+        ComTask(layout, weight=[1.0, 2.0], priority=0)
     with pytest.raises(WbcError, match="priority"):
-        ComTask(layout, priority=-1)
+        ComTask(layout, weight=1.0, priority=-1)
     with pytest.raises(WbcError, match="kp"):
-        ComTask(layout, kp=-1.0)
+        ComTask(layout, **UNIT, kp=-1.0)
     with pytest.raises(WbcError, match="modes are"):
-        ComTask(layout, mode="momentum")  # type: ignore[arg-type]
+        ComTask(layout, **UNIT, mode="momentum")  # type: ignore[arg-type]
     with pytest.raises(WbcError, match="blocks are"):
-        ComTask(VariableLayout([("tau", 12)]))
+        ComTask(VariableLayout([("tau", 12)]), **UNIT)
 
 
 def test_a_task_on_a_wrong_sized_layout_says_so() -> None:
     model = RobotModel(get_robot("exo12"))
     model.update(model.q, model.v)
-    task = ComTask(VariableLayout.inverse_dynamics(model.nv + 1, len(model.actuated_v)))
+    task = ComTask(VariableLayout.inverse_dynamics(model.nv + 1, len(model.actuated_v)), **UNIT)
+    task.set_reference()
     with pytest.raises(WbcError, match="nv"):
         task.update(model)
 
 
 def test_rollout_solver_is_exact_for_a_single_task() -> None:
     model, layout, _, _ = _setup(seed=12)
-    task = ComTask(layout, kp=5.0, kd=1.0)
+    task = _neutral(ComTask(layout, **UNIT, kp=5.0, kd=1.0))
     dv = solve_accelerations(model, [task])
     np.testing.assert_allclose(task.task_acceleration(dv), task.desired, atol=1e-6)

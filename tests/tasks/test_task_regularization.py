@@ -19,7 +19,7 @@ class _NoModel:
 
 
 def test_torque_regularization_residual_is_torque_minus_reference(rng) -> None:
-    task = TorqueRegularization(LAYOUT, weight=0.1)
+    task = TorqueRegularization(LAYOUT, weight=0.1, priority=0)
     reference = rng.standard_normal(12)
     task.set_reference(reference)
     task.update(_NoModel())
@@ -32,7 +32,7 @@ def test_torque_regularization_residual_is_torque_minus_reference(rng) -> None:
 
 def test_wrench_regularization_per_component_weights(rng) -> None:
     weights = np.array([1.0, 1.0, 0.1, 10.0, 10.0, 5.0])
-    task = WrenchRegularization(LAYOUT, weight=weights)
+    task = WrenchRegularization(LAYOUT, weight=weights, priority=0)
     np.testing.assert_allclose(task.weight, np.tile(weights, 2))
     reference = rng.standard_normal((2, 6))
     task.set_reference(reference)
@@ -48,7 +48,8 @@ def test_wrench_regularization_per_component_weights(rng) -> None:
 
 
 def test_acceleration_regularization_is_the_identity_on_dv(rng) -> None:
-    task = AccelerationRegularization(LAYOUT, weight=1e-3)
+    task = AccelerationRegularization(LAYOUT, weight=1e-3, priority=0)
+    task.set_reference()
     task.update(_NoModel())
     x = rng.standard_normal(LAYOUT.size)
     np.testing.assert_allclose(task.objective.residual(x), x[LAYOUT.slice("dv")])

@@ -9,70 +9,21 @@ the stepping logic reports touchdown (:meth:`BalanceLayer.finish_step`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Literal
+from dataclasses import dataclass
 
 import numpy as np
 
 from wbc.balance.alpha import alpha_from_beta_gamma, beta, gamma, geometric_alpha
 from wbc.balance.cases import BalanceCase, classify
+from wbc.balance.geometry import GeometryCache, SupportGeometry
 from wbc.balance.lip import cop_for_icp_rate, correction_force, icp, omega0
 from wbc.balance.polygon import ConvexPolygon
 from wbc.balance.reach import reachable_com_height
-from wbc.balance.step_planner import StepLimits, StepPlan, plan_step
-from wbc.balance.support import stability_zone, support_polygon
+from wbc.balance.step_planner import StepPlan, plan_step
 from wbc.balance.wrench import actuator_wrench, correction_wrench, limit_to_support
+from wbc.config.balance import BalanceParams
 
-__all__ = ["BalanceLayer", "BalanceOutput", "BalanceParams", "FeetState"]
-
-
-@dataclass(frozen=True)
-class BalanceParams:
-    """Parameters of the ICP layer (paper's values as defaults where it gives them).
-
-    Attributes:
-        k_icp: ICP gain :math:`K_{ICP}` of eq. (8) [1/s] (paper: 100).
-        t_s: minimal step time of eq. (7) [s] (paper: 1).
-        sz_ratio: SZ = SP scaled by this about its centroid (paper: 70 %).
-        alpha_law: ``beta_gamma`` (§4.2, the paper's) or ``geometric`` (eq. 16).
-        lam: λ < 0 of §4.2, convergence of α to 1 near the SP boundary.
-        alpha_blend: β band where α's two branches are blended (0: the paper's law exactly).
-        step_limits: reachable step box.
-        cop_margin: the desired COP is projected onto the SP shrunk by this margin [m], so that
-            no foot is asked to press on its very edge (where it starts to tip).
-        trunk_priority: when the trunk moment and the correction force together ask for a COP
-            outside the SP, keep the moment and reduce the force (True), or keep the force and
-            let the moment be cut by the support (False).
-        icp_priority_in_step: during a step, keep the correction force (the ICP then follows
-            eq. 7 to the planned touchdown point) even with ``trunk_priority``. With the trunk
-            first during the swing too, the ICP ran 11 cm past the planned polygon centre and
-            isolated 450 N / 600 N pushes ended in falls; with this, both end standing.
-        kz, dz: COM height PD of :math:`W_{dyn}` [1/s², 1/s].
-        leg_extension: κ of :mod:`wbc.balance.reach`: the held COM height is lowered where the
-            stance legs would have to extend beyond this fraction of their straight length once
-            the COM is over the ICP (exo12's standing knee bend of 0.7 rad is κ = 0.94).
-        max_lowering: the most the COM height may be lowered for the legs' reach [m].
-        k_rot, d_rot: trunk orientation PD of :math:`W_{dyn}` [N m/rad, N m s/rad].
-        g: gravity [m/s²].
-    """
-
-    k_icp: float = 100.0
-    t_s: float = 1.0
-    sz_ratio: float = 0.7
-    alpha_law: Literal["beta_gamma", "geometric"] = "beta_gamma"
-    lam: float = -5.0
-    alpha_blend: float = 0.1
-    step_limits: StepLimits = field(default_factory=StepLimits)
-    cop_margin: float = 0.01
-    trunk_priority: bool = True
-    icp_priority_in_step: bool = True
-    kz: float = 100.0
-    dz: float = 20.0
-    leg_extension: float = 0.97
-    max_lowering: float = 0.12
-    k_rot: float = 800.0
-    d_rot: float = 80.0
-    g: float = 9.81
+__all__ = ["BalanceLayer", "BalanceOutput", "FeetState"]
 
 
 @dataclass(frozen=True)
@@ -116,6 +67,8 @@ class BalanceOutput:
         feet_corners: sole corners used (one (4, 2) array per foot).
         soles_inner: each sole polygon shrunk by ``cop_margin``.
         sp_inner: hull of the stance feet's ``soles_inner``: where COPs are placed.
+        geometry: the phase's support geometry these come from (rebuilt only when a stance
+            foot moves or the contact set changes: :mod:`wbc.balance.geometry`).
     """
 
     t: float
@@ -138,6 +91,7 @@ class BalanceOutput:
     feet_corners: tuple[np.ndarray, ...] = ()
     soles_inner: tuple[ConvexPolygon, ...] = ()
     sp_inner: ConvexPolygon | None = None
+    geometry: SupportGeometry | None = None
 
 
 class BalanceLayer:
@@ -153,11 +107,14 @@ class BalanceLayer:
         self.params = params or BalanceParams()
         self.plan: StepPlan | None = None
         self.z_ref: float | None = None
+        p = self.params
+        self.geometry = GeometryCache(p.sz_ratio, p.cop_margin, p.geometry_tolerance)
 
     def reset(self, z_ref: float | None = None) -> None:
         """Forget the step plan; hold ``z_ref`` (or the next COM height seen)."""
         self.plan = None
         self.z_ref = z_ref
+        self.geometry.reset()
 
     def finish_step(self) -> None:
         """Touchdown: release :math:`t_0` and the step location (end of §3.1's hold)."""
@@ -178,15 +135,11 @@ class BalanceLayer:
             self.z_ref = float(com[2])
         w0 = omega0(float(com[2]), p.g)
         xi = icp(com[:2], comd[:2], w0)
-        sp = support_polygon(list(feet.corners_xy), list(feet.stance))
-        sz = stability_zone(sp, p.sz_ratio)
+        geometry = self.geometry.get(feet.corners_xy, feet.stance)
+        sp, sz = geometry.sp, geometry.sz
+        soles_inner, sp_inner = geometry.soles_inner, geometry.sp_inner
         case = classify(xi, sp, sz)
         double = all(feet.stance)
-
-        soles_inner = tuple(ConvexPolygon.hull(c).shrunk(p.cop_margin) for c in feet.corners_xy)
-        sp_inner = ConvexPolygon.hull(
-            np.vstack([s.vertices for s, on in zip(soles_inner, feet.stance, strict=True) if on])
-        )
         if self.plan is None and case is BalanceCase.OUTSIDE_SP and double:
             support = int(np.argmin(np.linalg.norm(feet.centers_xy - xi, axis=1)))
             # The COP eq. (7) holds during the step: the support sole's point nearest the ICP,
@@ -271,4 +224,5 @@ class BalanceLayer:
             feet_corners=tuple(feet.corners_xy),
             soles_inner=soles_inner,
             sp_inner=sp_inner,
+            geometry=geometry,
         )

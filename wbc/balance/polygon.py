@@ -9,6 +9,7 @@ all three. Coordinates are world x, y [m].
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
@@ -105,8 +106,32 @@ class ConvexPolygon:
         return [(v[i], v[(i + 1) % len(v)]) for i in range(len(v))]
 
     # --- queries -------------------------------------------------------------------------------
+    @cached_property
+    def _halfplanes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Inward unit edge normals N (n, 2) and offsets c (n,): the distance of p to edge i's
+        line is :math:`N_i p - c_i`, positive inside (proper polygons only; built once)."""
+        v = self.vertices
+        e = _next(v) - v
+        normals = np.column_stack([-e[:, 1], e[:, 0]]) / np.linalg.norm(e, axis=1)[:, None]
+        return normals, np.einsum("ij,ij->i", normals, v)
+
+    @cached_property
+    def _segments(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Edge starts a (m, 2), edge vectors ab (m, 2) and 1/|ab|² (m,) (built once)."""
+        v = self.vertices
+        a = v if len(v) > 2 else v[:1]
+        ab = (_next(v) if len(v) > 2 else v[1:]) - a
+        return a, ab, 1.0 / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
+
+    def _line_distances(self, p: np.ndarray) -> np.ndarray:
+        normals, offsets = self._halfplanes
+        return normals @ p - offsets
+
     def contains(self, p: np.ndarray, tolerance: float = 1e-9) -> bool:
         """True if p (2,) is inside or on the boundary (within ``tolerance`` [m])."""
+        p = np.asarray(p, dtype=float)
+        if not self.is_degenerate and float(self._line_distances(p).min()) >= 0.0:
+            return True
         return self.signed_distance(p) >= -tolerance
 
     def boundary_point(self, p: np.ndarray) -> np.ndarray:
@@ -115,13 +140,11 @@ class ConvexPolygon:
         v = self.vertices
         if len(v) == 1:
             return v[0].copy()
-        a = v if len(v) > 2 else v[:1]
-        b = _next(v) if len(v) > 2 else v[1:]
-        ab = b - a
-        denom = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
-        s = np.clip(np.einsum("ij,ij->i", p - a, ab) / denom, 0.0, 1.0)
+        a, ab, inv_len2 = self._segments
+        s = np.clip(np.einsum("ij,ij->i", p - a, ab) * inv_len2, 0.0, 1.0)
         candidates = a + s[:, None] * ab
-        return candidates[np.argmin(np.einsum("ij,ij->i", candidates - p, candidates - p))]
+        gaps = candidates - p
+        return candidates[np.argmin(np.einsum("ij,ij->i", gaps, gaps))]
 
     def signed_distance(self, p: np.ndarray) -> float:
         """Distance from p to the boundary [m]: positive inside, negative outside, 0 on it.
@@ -129,16 +152,14 @@ class ConvexPolygon:
         A degenerate polygon has no interior: the value is minus the distance to it.
         """
         p = np.asarray(p, dtype=float)
-        d = float(np.linalg.norm(p - self.boundary_point(p)))
-        if self.is_degenerate:
-            return -d
-        return d if self._strictly_inside(p) else -d
+        if not self.is_degenerate:
+            inside = float(self._line_distances(p).min())
+            if inside > 0.0:  # inside a convex polygon: the nearest edge line is the boundary
+                return inside
+        return -float(np.linalg.norm(p - self.boundary_point(p)))
 
     def _strictly_inside(self, p: np.ndarray) -> bool:
-        v = self.vertices
-        e = _next(v) - v
-        w = p - v
-        return bool(np.all(e[:, 0] * w[:, 1] - e[:, 1] * w[:, 0] > 0.0))
+        return bool(float(self._line_distances(p).min()) > 0.0)
 
     def project(self, p: np.ndarray) -> np.ndarray:
         """Euclidean projection of p onto the polygon (p itself when inside) (2,)."""

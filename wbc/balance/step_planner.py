@@ -28,18 +28,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from wbc.balance.lip import icp_extrapolate
+from wbc.config.balance import StepLimits
 
-__all__ = ["StepLimits", "StepPlan", "plan_step"]
-
-
-@dataclass(frozen=True)
-class StepLimits:
-    """Reachable step box, support-foot ground frame [m]."""
-
-    max_forward: float = 0.45
-    max_backward: float = 0.25
-    min_width: float = 0.16
-    max_width: float = 0.40
+__all__ = ["StepPlan", "plan_step"]
 
 
 @dataclass(frozen=True)

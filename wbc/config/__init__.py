@@ -1,64 +1,35 @@
-"""Configuration: YAML files read into validated, frozen records.
+"""Configuration: every parameter record, defined once, and YAML files read into them.
 
-Every mistake in a file is reported as one :class:`~wbc.exceptions.ConfigError` line naming the
-file, the key path, the line and, where it applies, the allowed values::
+The records (:mod:`~wbc.config.balance`, :mod:`~wbc.config.stepping`, :mod:`~wbc.config.cone`,
+:mod:`~wbc.config.tasks`, :mod:`~wbc.config.constraints`, :mod:`~wbc.config.strategies`,
+:mod:`~wbc.config.scenario`) are frozen pydantic models with their bounds on the fields; the
+library's objects take them as they are. This package imports no NumPy, Pinocchio or solver.
+Every mistake in a file is one :class:`~wbc.exceptions.ConfigError` line naming the file, the
+line, the key path and, where it applies, the allowed values::
 
     tasks/stand.yaml:12: pushes[0].forse: unknown key; allowed keys: body, point, force, ...
 """
 
-from wbc.config.scenario import (
-    BalanceControllerConfig,
-    ControlConfig,
-    ControllerConfig,
-    FallConfig,
-    JointPdConfig,
-    LogConfig,
-    PushConfig,
-    Scenario,
-    StanceConfig,
-    known_robot_names,
-    load_scenario,
-)
-from wbc.config.task_stack import (
-    ContactWrenchConeConfig,
-    WbcQpConstraintsConfig,
-    WbcQpTasksConfig,
-    WrenchQpConstraintsConfig,
-    WrenchQpTasksConfig,
-    check_frames,
-)
-from wbc.config.validation import config_value_error, validate
-from wbc.config.yaml_source import (
-    ConfigSource,
-    KeyPath,
-    format_key_path,
-    load_yaml,
-    load_yaml_mapping,
-)
+from wbc.config.balance import BalanceParams, StepLimits
+from wbc.config.cone import ConeParams
+from wbc.config.scenario import Scenario, check_frames, load_scenario
+from wbc.config.stepping import SteppingParams
+from wbc.config.strategies import AlphaSplitConfig, WbcQpConfig, WrenchQpConfig
+from wbc.config.validation import validate
+from wbc.config.yaml_source import ConfigSource, load_yaml
 
 __all__ = [
-    "BalanceControllerConfig",
+    "AlphaSplitConfig",
+    "BalanceParams",
+    "ConeParams",
     "ConfigSource",
-    "ContactWrenchConeConfig",
-    "ControlConfig",
-    "ControllerConfig",
-    "FallConfig",
-    "JointPdConfig",
-    "KeyPath",
-    "LogConfig",
-    "PushConfig",
     "Scenario",
-    "StanceConfig",
-    "WbcQpConstraintsConfig",
-    "WbcQpTasksConfig",
-    "WrenchQpConstraintsConfig",
-    "WrenchQpTasksConfig",
+    "StepLimits",
+    "SteppingParams",
+    "WbcQpConfig",
+    "WrenchQpConfig",
     "check_frames",
-    "config_value_error",
-    "format_key_path",
-    "known_robot_names",
     "load_scenario",
     "load_yaml",
-    "load_yaml_mapping",
     "validate",
 ]

@@ -1,26 +1,19 @@
-"""YAML loading that remembers where every key came from.
+"""YAML loading that remembers the line of every key.
 
-:func:`load_yaml` reads a file with a :class:`yaml.SafeLoader` subclass and returns plain Python
-data (dicts, lists, scalars) together with a :class:`ConfigSource`: the file's path and the
-1-based line of every mapping key and sequence item, indexed by key path (a tuple of ``str`` keys
-and ``int`` indices, e.g. ``("pushes", 0, "body")``). Every later stage that finds a mistake in
-the data turns it into a one-line :class:`~wbc.exceptions.ConfigError` with
-:meth:`ConfigSource.error`::
-
-    tasks/stand.yaml:12: pushes[0].forse: unknown key; allowed keys: body, point, force
-
-Beyond plain PyYAML, the loader
-
-- rejects a key written twice in one mapping (PyYAML silently keeps the last one),
-- keeps mapping keys as the text the user wrote (``on:``, ``yes:`` or ``1:`` stay strings
-  instead of becoming ``True`` or ``1``),
-- reads YAML 1.2 floats such as ``1e-3`` as numbers (YAML 1.1 wants ``1.0e-3``).
+:func:`load_yaml` reads a file with a :class:`yaml.SafeLoader` subclass into plain data (dicts,
+lists, scalars) and a :class:`ConfigSource`: the path and the 1-based line of every mapping key
+and list item, by key path (``("pushes", 0, "body")``), so that any later stage can report a
+mistake as ``tasks/stand.yaml:12: pushes[0].forse: unknown key; ...`` with
+:meth:`ConfigSource.error`. Beyond PyYAML's safe loader it rejects a key written twice in one
+mapping, keeps keys as written (``on:`` stays the string ``"on"``), reads YAML 1.2 floats
+(``1e-3``) as numbers, and refuses aliases that expand to more than
+:data:`MAX_EXPANDED_VALUES` values (a few hundred bytes can otherwise expand to billions).
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
@@ -31,28 +24,20 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from wbc.exceptions import ConfigError
 
-__all__ = ["ConfigSource", "KeyPath", "format_key_path", "load_yaml", "load_yaml_mapping"]
+__all__ = ["MAX_EXPANDED_VALUES", "ConfigSource", "KeyPath", "format_key_path", "load_yaml"]
 
 KeyPath = tuple[str | int, ...]
-"""Location of a value inside a document: mapping keys (``str``) and list indices (``int``)."""
+"""Location of a value in a document: mapping keys (``str``) and list indices (``int``)."""
+
+MAX_EXPANDED_VALUES = 100_000
+"""Most values a document may hold once its aliases are expanded."""
 
 _PLAIN_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_-]*$")
-_MAP_TAG = "tag:yaml.org,2002:map"
-_SEQ_TAG = "tag:yaml.org,2002:seq"
-_MERGE_TAG = "tag:yaml.org,2002:merge"
 _MAX_ALLOWED_SHOWN = 40
 
 
 def format_key_path(key_path: KeyPath) -> str:
-    """Render a key path the way a user reads it in the YAML file.
-
-    Args:
-        key_path: keys and indices from the document root, e.g. ``("pushes", 0, "body")``.
-
-    Returns:
-        The dotted form, e.g. ``"pushes[0].body"``; ``""`` for the root. Keys that are not plain
-        names are quoted in brackets (``stack['my key']``).
-    """
+    """``("pushes", 0, "body")`` -> ``"pushes[0].body"``; other keys quoted (``a['my key']``)."""
     text = ""
     for part in key_path:
         if isinstance(part, int):
@@ -65,64 +50,47 @@ def format_key_path(key_path: KeyPath) -> str:
 
 
 def _one_line(text: str) -> str:
-    """Collapse line breaks (and the indentation around them) into single spaces."""
     return re.sub(r"\s*[\r\n]+\s*", " ", text).strip()
 
 
 @dataclass(frozen=True)
 class ConfigSource:
-    """Where a configuration document came from, and the line of each of its keys.
+    """Where a document came from, and the line of each key path in it.
 
     Attributes:
         path: the file as the user named it (shown verbatim in messages).
-        lines: 1-based line of every mapping key and sequence item, by key path; the root ``()``
-            maps to the line where the top-level node starts.
+        lines: 1-based line of every mapping key and list item; ``()`` is the document's.
     """
 
     path: Path
     lines: Mapping[KeyPath, int] = field(default_factory=dict, hash=False, compare=False)
 
     def __post_init__(self) -> None:
-        """Freeze the line table so the record is immutable all the way down."""
+        """Freeze the line table."""
         object.__setattr__(self, "lines", MappingProxyType(dict(self.lines)))
 
     def line_of(self, key_path: KeyPath) -> int | None:
-        """Line of a key path, or of its nearest ancestor that has one.
-
-        Args:
-            key_path: keys and indices from the document root.
-
-        Returns:
-            The 1-based line, or ``None`` when neither the path nor any ancestor is known (e.g. a
-            source built in code rather than read from a file).
-        """
+        """Line of ``key_path`` or of its nearest ancestor in the file; ``None`` if none is."""
         path = tuple(key_path)
-        while True:
-            line = self.lines.get(path)
-            if line is not None:
-                return line
-            if not path:
-                return None
+        while path not in self.lines and path:
             path = path[:-1]
+        return self.lines.get(path)
 
-    def format(
+    def error(
         self,
         key_path: KeyPath,
         message: str,
         allowed: Iterable[object] | None = None,
         *,
         allowed_label: str = "allowed",
-    ) -> str:
-        """Build the one-line message ``file:line: key.path: message; allowed: a, b``.
+    ) -> ConfigError:
+        """The one-line error ``file:line: key.path: message; allowed: a, b`` (not raised).
 
         Args:
             key_path: where the mistake is; ``()`` for the document as a whole.
             message: what is wrong, without the location.
             allowed: the valid alternatives, listed after the message when given.
-            allowed_label: the word introducing the alternatives (e.g. ``"allowed keys"``).
-
-        Returns:
-            The message, on one line.
+            allowed_label: the words introducing them (e.g. ``"allowed keys"``).
         """
         line = self.line_of(key_path)
         where = f"{self.path}:{line}" if line is not None else f"{self.path}"
@@ -134,168 +102,113 @@ class ConfigSource:
             if len(names) > _MAX_ALLOWED_SHOWN:
                 shown += f", ... ({len(names) - _MAX_ALLOWED_SHOWN} more)"
             text += f"; {allowed_label}: {shown}"
-        return _one_line(text)
-
-    def error(
-        self,
-        key_path: KeyPath,
-        message: str,
-        allowed: Iterable[object] | None = None,
-        *,
-        allowed_label: str = "allowed",
-    ) -> ConfigError:
-        """Build (not raise) a :class:`ConfigError` pointing at a key of this document.
-
-        Example::
-
-            raise scenario.source.error(("pushes", 0, "body"), "body 'x' not found",
-                                        allowed=model.body_names)
-
-        gives ``tasks/stand.yaml:12: pushes[0].body: body 'x' not found; allowed: pelvis, ...``.
-
-        Args:
-            key_path: where the mistake is; ``()`` for the document as a whole.
-            message: what is wrong, without the location.
-            allowed: the valid alternatives, listed after the message when given.
-            allowed_label: the word introducing the alternatives (e.g. ``"allowed keys"``).
-
-        Returns:
-            The error, for the caller to raise.
-        """
-        return ConfigError(self.format(key_path, message, allowed, allowed_label=allowed_label))
-
-
-def _add_yaml12_floats(loader_cls: type[yaml.SafeLoader]) -> None:
-    """Teach a loader class YAML 1.2 floats with an exponent and no dot (``1e-3``, ``5E+2``)."""
-    loader_cls.add_implicit_resolver(
-        "tag:yaml.org,2002:float",
-        re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
-        list("-+0123456789"),
-    )
+        return ConfigError(_one_line(text))
 
 
 class _LineLoader(yaml.SafeLoader):
-    """A SafeLoader that builds plain data while recording the line of every key and item.
+    """A SafeLoader that builds plain data reached by key path, recording lines on the way."""
 
-    Construction is driven by :meth:`construct_tracked` instead of PyYAML's constructor so that
-    each value is reached through its key path; scalars still go through the safe constructors.
-    """
-
-    def __init__(self, stream: str, source_name: str) -> None:
-        """Prepare to load ``stream``; ``source_name`` names the file in error messages."""
+    def __init__(self, stream: str, name: str) -> None:
         super().__init__(stream)
-        self.source_name = source_name
+        self.name = name
         self.lines: dict[KeyPath, int] = {}
-        self._active: set[int] = set()  # ids of nodes under construction (alias cycles)
-        self._dup_checked: set[int] = set()  # mapping nodes already checked for duplicate keys
+        self._built: dict[int, Any] = {}  # node id -> value (an alias reuses it)
+        self._sizes: dict[int, int] = {}  # node id -> values it holds, aliases expanded
 
-    def _fail(self, line: int, key_path: KeyPath, message: str) -> ConfigError:
-        """Build a located error while the source is still being read."""
-        return ConfigSource(Path(self.source_name), {key_path: line}).error(key_path, message)
+    def fail(self, node: Node, key_path: KeyPath, message: str) -> ConfigError:
+        return ConfigSource(Path(self.name), {key_path: node.start_mark.line + 1}).error(
+            key_path, message
+        )
 
-    def construct_tracked(self, node: Node, key_path: KeyPath) -> Any:
-        """Build the plain value of ``node`` found at ``key_path``, recording lines below it.
+    def size(self, node: Node, active: frozenset[int] = frozenset()) -> int:
+        """Values below ``node`` with aliases expanded (memoised); a cycle is an error."""
+        if id(node) in active:
+            raise self.fail(node, (), "recursive YAML alias")
+        if id(node) not in self._sizes:
+            inner = active | {id(node)}
+            children: list[Node] = []
+            if isinstance(node, MappingNode):
+                children = [child for pair in node.value for child in pair]
+            elif isinstance(node, SequenceNode):
+                children = list(node.value)
+            self._sizes[id(node)] = 1 + sum(self.size(child, inner) for child in children)
+        return self._sizes[id(node)]
 
-        Args:
-            node: the composed YAML node.
-            key_path: where the node sits in the document.
+    def build(self, node: Node, key_path: KeyPath) -> Any:
+        """The plain value of ``node`` at ``key_path``."""
+        if id(node) in self._built:
+            return self._built[id(node)]
+        if isinstance(node, MappingNode) and node.tag == "tag:yaml.org,2002:map":
+            value: Any = self._mapping(node, key_path)
+        elif isinstance(node, SequenceNode) and node.tag == "tag:yaml.org,2002:seq":
+            value = []
+            for index, item in enumerate(node.value):
+                self.lines[(*key_path, index)] = item.start_mark.line + 1
+                value.append(self.build(item, (*key_path, index)))
+        else:  # scalars and explicitly tagged nodes: PyYAML's safe constructors
+            value = self.construct_object(node, deep=True)
+        self._built[id(node)] = value
+        return value
 
-        Returns:
-            dicts for mappings, lists for sequences, safe-constructed scalars otherwise.
-
-        Raises:
-            ConfigError: duplicate key, non-scalar key or recursive alias.
-        """
-        if isinstance(node, ScalarNode):
-            return self.construct_object(node, deep=True)
-        if id(node) in self._active:
-            raise self._fail(node.start_mark.line + 1, key_path, "recursive YAML alias")
-        if isinstance(node, MappingNode) and node.tag == _MAP_TAG:
-            self._active.add(id(node))
-            try:
-                return self._construct_mapping_tracked(node, key_path)
-            finally:
-                self._active.discard(id(node))
-        if isinstance(node, SequenceNode) and node.tag == _SEQ_TAG:
-            self._active.add(id(node))
-            try:
-                items = []
-                for index, item in enumerate(node.value):
-                    self.lines[(*key_path, index)] = item.start_mark.line + 1
-                    items.append(self.construct_tracked(item, (*key_path, index)))
-                return items
-            finally:
-                self._active.discard(id(node))
-        return self.construct_object(node, deep=True)  # explicitly tagged (!!set, !!omap, ...)
-
-    def _key_text(self, key_node: Node, key_path: KeyPath) -> str:
-        """The key as the user wrote it; keys must be scalars."""
-        if not isinstance(key_node, ScalarNode):
-            kind = "a list" if isinstance(key_node, SequenceNode) else "a mapping"
-            raise self._fail(
-                key_node.start_mark.line + 1, key_path, f"a key must be a plain name, got {kind}"
-            )
-        return str(key_node.value)
-
-    def _construct_mapping_tracked(self, node: MappingNode, key_path: KeyPath) -> dict[str, Any]:
-        """Build a mapping: check duplicates among its own keys, apply ``<<`` merges, recurse."""
-        if id(node) not in self._dup_checked:
-            first_line: dict[str, int] = {}
-            for key_node, _ in node.value:
-                if key_node.tag == _MERGE_TAG:
-                    continue
-                key = self._key_text(key_node, key_path)
-                line = key_node.start_mark.line + 1
-                if key in first_line:
-                    raise self._fail(
-                        line,
-                        (*key_path, key),
-                        f"duplicate key; first defined on line {first_line[key]}",
-                    )
-                first_line[key] = line
-            self._dup_checked.add(id(node))
+    def _mapping(self, node: MappingNode, key_path: KeyPath) -> dict[str, Any]:
+        first: dict[str, int] = {}
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue
+            if not isinstance(key_node, ScalarNode):
+                raise self.fail(key_node, key_path, "a key must be a plain name")
+            key, line = str(key_node.value), key_node.start_mark.line + 1
+            if key in first:
+                raise self.fail(
+                    key_node, (*key_path, key), f"duplicate key; first defined on line {first[key]}"
+                )
+            first[key] = line
         self.flatten_mapping(node)  # merged pairs first, so the mapping's own keys win
         result: dict[str, Any] = {}
         for key_node, value_node in node.value:
-            key = self._key_text(key_node, key_path)
+            key = str(key_node.value)
             self.lines[(*key_path, key)] = key_node.start_mark.line + 1
-            result[key] = self.construct_tracked(value_node, (*key_path, key))
+            result[key] = self.build(value_node, (*key_path, key))
         return result
 
 
-_add_yaml12_floats(_LineLoader)
+_LineLoader.add_implicit_resolver(  # YAML 1.2 floats with an exponent and no dot: 1e-3, 5E+2
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"),
+)
 
 
 def _syntax_error(name: str, exc: yaml.YAMLError) -> ConfigError:
-    """Turn a PyYAML exception into ``file:line: YAML syntax error: problem``."""
-    if isinstance(exc, yaml.MarkedYAMLError):
-        mark = exc.problem_mark or exc.context_mark
-        problem = exc.problem or exc.context or "invalid YAML"
-        if exc.context and exc.problem and exc.problem.startswith("but "):
-            problem = f"{exc.context} {exc.problem}"  # "expected X but found Y"
-        where = f"{name}:{mark.line + 1}" if mark is not None else name
-        return ConfigError(_one_line(f"{where}: YAML syntax error: {problem}"))
-    return ConfigError(_one_line(f"{name}: YAML syntax error: {exc}"))
+    """``file:line: YAML syntax error: problem``."""
+    if not isinstance(exc, yaml.MarkedYAMLError):
+        return ConfigError(_one_line(f"{name}: YAML syntax error: {exc}"))
+    mark = exc.problem_mark or exc.context_mark
+    problem = exc.problem or exc.context or "invalid YAML"
+    if exc.context and exc.problem and exc.problem.startswith("but "):
+        problem = f"{exc.context} {exc.problem}"  # "expected X but found Y"
+    where = f"{name}:{mark.line + 1}" if mark is not None else name
+    return ConfigError(_one_line(f"{where}: YAML syntax error: {problem}"))
 
 
-def load_yaml(path: str | Path) -> tuple[Any, ConfigSource]:
+def load_yaml(path: str | Path, *, mapping: bool = False) -> tuple[Any, ConfigSource]:
     """Read a YAML file into plain data and the line of each of its keys.
 
     Args:
-        path: the file; it is shown in messages exactly as given.
+        path: the file, shown in messages exactly as given.
+        mapping: the top level must be a non-empty mapping of keys.
 
     Returns:
-        ``(data, source)``: the document as dicts, lists and scalars (``None`` for an empty
-        file), and the :class:`ConfigSource` to report mistakes in it.
+        ``(data, source)``; ``data`` is ``None`` for an empty file (unless ``mapping``).
 
     Raises:
-        ConfigError: the file is missing or unreadable, is not valid YAML (syntax, several
-            documents, unknown tag), has a duplicate key or a recursive alias.
+        ConfigError: missing or unreadable file, invalid YAML (syntax, several documents,
+            unknown tag), duplicate key, recursive or exploding aliases, or (``mapping``) an
+            empty file or another top level.
     """
-    file = Path(path)
     name = str(path)
     try:
-        text = file.read_text(encoding="utf-8")
+        text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ConfigError(f"{name}: no such file") from None
     except IsADirectoryError:
@@ -304,48 +217,29 @@ def load_yaml(path: str | Path) -> tuple[Any, ConfigSource]:
         raise ConfigError(f"{name}: not a UTF-8 text file ({exc.reason})") from None
     except OSError as exc:
         raise ConfigError(f"{name}: cannot read: {exc.strerror or exc}") from None
-
     loader = _LineLoader(text, name)
     try:
         root = loader.get_single_node()
-        if root is None:
-            return None, ConfigSource(file, {})
-        loader.lines[()] = root.start_mark.line + 1
-        data = loader.construct_tracked(root, ())
+        data = None
+        if root is not None:
+            loader.lines[()] = root.start_mark.line + 1
+            if loader.size(root) > MAX_EXPANDED_VALUES:
+                raise loader.fail(
+                    root, (), f"its aliases expand to more than {MAX_EXPANDED_VALUES} values"
+                )
+            data = loader.build(root, ())
     except yaml.YAMLError as exc:
         raise _syntax_error(name, exc) from None
     finally:
         loader.dispose()
-    return data, ConfigSource(file, loader.lines)
-
-
-def _kind(value: object) -> str:
-    """A short name for the kind of a top-level YAML value."""
-    if isinstance(value, Sequence) and not isinstance(value, str):
-        return "a list"
-    if isinstance(value, str):
-        return f"the text {value!r}" if len(value) <= 40 else "a text"
-    return f"the value {value!r}"
-
-
-def load_yaml_mapping(path: str | Path) -> tuple[dict[str, Any], ConfigSource]:
-    """Read a YAML file whose top level must be a mapping of keys.
-
-    Args:
-        path: the file; it is shown in messages exactly as given.
-
-    Returns:
-        ``(data, source)`` as for :func:`load_yaml`, with ``data`` a dict.
-
-    Raises:
-        ConfigError: as for :func:`load_yaml`, or the file is empty or its top level is not a
-            mapping.
-    """
-    data, source = load_yaml(path)
-    if data is None:
+    source = ConfigSource(Path(path), loader.lines)
+    if mapping and data is None:
         raise source.error((), "the file is empty; expected a mapping of keys at top level")
-    if not isinstance(data, dict):
+    if mapping and not isinstance(data, dict):
+        kind = "a list" if isinstance(data, list) else f"the value {data!r}"[:60]
+        if isinstance(data, str):
+            kind = f"the text {data!r}" if len(data) <= 40 else "a text"
         raise source.error(
-            (), f"expected a mapping of keys at top level (key: value lines), got {_kind(data)}"
+            (), f"expected a mapping of keys at top level (key: value lines), got {kind}"
         )
     return data, source

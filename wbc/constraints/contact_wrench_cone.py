@@ -48,12 +48,22 @@ from typing import Literal
 
 import numpy as np
 
+from wbc.balance.contact_plan import ContactPlan, Phase
+from wbc.balance.layer import BalanceOutput
+from wbc.config.cone import ConeParams
 from wbc.exceptions import WbcError
 from wbc.model.robot_model import RobotModel
 from wbc.qp.layout import VariableLayout
 from wbc.qp.records import Inequality
 
-__all__ = ["ContactWrenchCone", "ground_frame_of_sole", "sole_frame_cone_rows"]
+__all__ = [
+    "ContactWrenchCone",
+    "ground_frame_of_sole",
+    "make_cones",
+    "sole_frame_cone_rows",
+    "stance_min_force",
+    "update_cones",
+]
 
 _YAW_MODES = ("caron", "none")
 
@@ -238,3 +248,47 @@ class ContactWrenchCone:
                 f"{len(model.sole_placements_world)} soles"
             )
         return self.set_sole_rotation(ground_frame_of_sole(model, self.foot))
+
+
+def stance_min_force(cone: ConeParams, weight: float, contacts: ContactPlan) -> float:
+    """Minimum normal force of a stance foot this tick [N] (see :attr:`ConeParams.min_share`).
+
+    Args:
+        cone: cone parameters.
+        weight: the robot's weight m g [N].
+        contacts: this tick's contact plan.
+    """
+    if all(contacts.stance) and contacts.phase is Phase.DOUBLE_SUPPORT:
+        return max(cone.f_min, cone.min_share * weight)
+    return cone.f_min
+
+
+def make_cones(
+    layout: VariableLayout, model: RobotModel, params: ConeParams
+) -> list[ContactWrenchCone]:
+    """One contact wrench cone per sole on ``layout``'s wrench blocks, on the sole shrunk by
+    ``params.cop_margin``."""
+    hx, hy = model.robot.sole_half_size()
+    half = (hx - params.cop_margin, hy - params.cop_margin)
+    yaw = "caron" if params.yaw_moment else "none"
+    return [
+        ContactWrenchCone(layout, i, half, params.mu, params.n_facets, params.f_min, yaw=yaw)
+        for i in range(len(model.sole_frame_ids))
+    ]
+
+
+def update_cones(
+    cones: list[ContactWrenchCone],
+    params: ConeParams,
+    model: RobotModel,
+    balance: BalanceOutput,
+    contacts: ContactPlan,
+) -> None:
+    """Rotate each cone into the ground frame under its sole, relax a swing foot's, and set the
+    stance feet's minimum normal force (with the layer's g: :math:`\\omega_0^2 z`)."""
+    weight = model.mass * balance.omega0**2 * float(balance.com[2])
+    f_min = stance_min_force(params, weight, contacts)
+    for cone, on in zip(cones, contacts.stance, strict=True):
+        cone.update(model)  # ground frame at the sole's yaw
+        cone.set_active(on)
+        cone.set_normal_force_bounds(f_min)

@@ -1,7 +1,9 @@
-"""BalanceController: one control tick from the plant state to joint torques (DESIGN.md §2).
+"""BalanceController: one control tick from a measurement to joint torques (DESIGN.md §2).
 
-``RobotModel.update`` (one Pinocchio pass) → ``BalanceLayer.update`` (the paper) →
-``SteppingLogic.update`` (phases of a step) → α adjusted to the phase → ``Strategy.compute``.
+:class:`~wbc.model.measurement.Measurement` (from the plant or a real robot's driver: no
+simulator type) → ``RobotModel.update`` (one Pinocchio pass) → ``BalanceLayer.update`` (the
+paper) → ``SteppingLogic.update`` (phases of a step) → α adjusted to the phase →
+``Strategy.compute``.
 The last tick's records stay available (``last_balance``, ``last_contacts``, ``last_result``)
 for the recorder.
 """
@@ -13,12 +15,15 @@ from dataclasses import replace
 import numpy as np
 import pinocchio as pin
 
-from wbc.balance.layer import BalanceLayer, BalanceOutput, BalanceParams, FeetState
+from wbc.balance.contact_plan import ContactPlan, Phase
+from wbc.balance.layer import BalanceLayer, BalanceOutput, FeetState
 from wbc.balance.support import sole_corners
-from wbc.control.stepping import ContactPlan, Phase, SteppingLogic, SteppingParams
+from wbc.config.balance import BalanceParams
+from wbc.config.stepping import SteppingParams
+from wbc.control.stepping import SteppingLogic
 from wbc.distribution.strategy import Strategy, StrategyResult
+from wbc.model.measurement import Measurement
 from wbc.model.robot_model import RobotModel
-from wbc.plant.mujoco_plant import PlantState
 
 __all__ = ["BalanceController"]
 
@@ -93,17 +98,23 @@ class BalanceController:
             leg_length=self.leg_length,
         )
 
-    def compute(self, state: PlantState) -> np.ndarray:
-        """Joint torques (nj,) [N m] for the plant state."""
+    def compute(self, measurement: Measurement) -> np.ndarray:
+        """Joint torques (nj,) [N m] for one measurement; updates the model at its (q, v).
+
+        Args:
+            measurement: time, (q, v) in Pinocchio conventions and the measured normal force
+                of each foot (the stepping logic's weight-shift and touchdown events).
+        """
         model = self.model
-        model.update(state.q, state.v)
+        model.update(measurement.q, measurement.v)
         feet = self.feet_state()
+        t = measurement.t
         balance = self.layer.update(
-            state.t, model.com, model.vcom, feet, model.base_rotation, model.base_omega_world
+            t, model.com, model.vcom, feet, model.base_rotation, model.base_omega_world
         )
         sole_positions = np.array([p.translation for p in model.sole_placements_world])
         contacts = self.stepping.update(
-            state.t, self.layer.plan, state.contacts.normal_force, sole_positions, feet.yaw
+            t, self.layer.plan, measurement.foot_normal_forces, sole_positions, feet.yaw
         )
         if contacts.touchdown:
             self.layer.finish_step()

@@ -12,87 +12,17 @@ passes) → ``double_support`` on the new feet, and the layer releases its plan.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
-from enum import StrEnum
+from dataclasses import replace
 
 import numpy as np
 
+from wbc.balance.contact_plan import ContactPlan, Phase, SwingTarget
 from wbc.balance.step_planner import StepPlan
 from wbc.balance.swing import SwingTrajectory
+from wbc.config.stepping import SteppingParams
 from wbc.exceptions import WbcError
 
-__all__ = ["ContactPlan", "Phase", "SteppingLogic", "SteppingParams", "SwingTarget"]
-
-
-class Phase(StrEnum):
-    """Stepping phase (logged by name)."""
-
-    DOUBLE_SUPPORT = "double_support"
-    WEIGHT_SHIFT = "weight_shift"
-    SWING = "swing"
-    LANDING = "landing"
-
-
-@dataclass(frozen=True)
-class SteppingParams:
-    """Stepping parameters.
-
-    Attributes:
-        shift_time: longest weight transfer before lift-off [s].
-        unload_fraction: lift off when the swing foot carries less than this fraction of the weight.
-        swing_duration: shortest swing time [s]; the swing lasts until the plan's touchdown
-            time :math:`t_0 + t_s` when that is later.
-        swing_height: apex height of the sole [m].
-        early_touchdown: fraction of the swing after which a measured load ends it.
-        touchdown_fraction: load (fraction of the weight) that counts as touchdown.
-        touchdown_height: ... and only with the sole origin this close to the ground [m].
-        landing_time: longest landing phase [s].
-        landing_speed: downward sole speed while landing [m/s].
-    """
-
-    shift_time: float = 0.12
-    unload_fraction: float = 0.05
-    swing_duration: float = 0.35
-    swing_height: float = 0.05
-    early_touchdown: float = 0.7
-    touchdown_fraction: float = 0.1
-    touchdown_height: float = 0.01
-    landing_time: float = 0.3
-    landing_speed: float = 0.2
-
-
-@dataclass(frozen=True)
-class SwingTarget:
-    """Desired motion of the swing sole origin (world) [m, m/s, m/s²], sole kept flat."""
-
-    foot: int
-    position: np.ndarray
-    velocity: np.ndarray
-    acceleration: np.ndarray
-    yaw: float
-
-
-@dataclass(frozen=True)
-class ContactPlan:
-    """What the strategy must do with each foot this tick.
-
-    Attributes:
-        phase: stepping phase.
-        stance: feet that support the robot.
-        alpha_min_support: lower bound on the support leg's α (weight shift), or 0.
-        support: the support foot during a step, or None.
-        swing: the swing target, or None.
-        touchdown: True on the tick a step has just landed.
-        anchors: where each stance sole should stay: its position at the last touchdown (2, 3) [m].
-    """
-
-    phase: Phase
-    stance: tuple[bool, bool]
-    alpha_min_support: float
-    support: int | None
-    swing: SwingTarget | None
-    touchdown: bool = False
-    anchors: np.ndarray | None = None
+__all__ = ["SteppingLogic"]
 
 
 class SteppingLogic:

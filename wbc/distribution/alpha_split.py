@@ -29,15 +29,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from wbc.balance.contact_plan import ContactPlan, Phase
+from wbc.balance.geometry import alpha_interval
 from wbc.balance.layer import BalanceOutput
 from wbc.balance.polygon import ConvexPolygon
-from wbc.control.stepping import ContactPlan, Phase
 from wbc.distribution.contact_dynamics import torques_for_contact_wrenches
 from wbc.distribution.cop_allocation import allocate_cops, cop_of_wrench, realizable_alpha_range
 from wbc.distribution.foot_motion import desired_foot_accelerations
 from wbc.distribution.strategy import StrategyResult
-from wbc.distribution.swing_control import FootGains
 from wbc.model.robot_model import RobotModel
+from wbc.tasks.foot_acceleration import FootGains
 
 __all__ = ["AlphaSplit", "foot_wrenches_from_com_wrench"]
 
@@ -96,7 +97,12 @@ class AlphaSplit:
         if double and self.realizable_alpha and contacts.phase is Phase.DOUBLE_SUPPORT:
             inner = balance.sp_inner if balance.sp_inner is not None else balance.sp
             target = inner.project(cop_of_wrench(balance.w_act, model.com))
-            interval = realizable_alpha_range(target, soles[0], soles[1])
+            geometry = balance.geometry
+            interval = (
+                alpha_interval(geometry.alpha_facets, target)
+                if geometry is not None
+                else realizable_alpha_range(target, soles[0], soles[1])
+            )
             if interval is not None:
                 alpha[0] = min(interval[1], max(interval[0], alpha[0]))
             # Keep a load on both feet in double support: an unloaded stance foot has no

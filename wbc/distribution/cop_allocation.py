@@ -18,8 +18,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
+from wbc.balance.geometry import alpha_facets, alpha_interval
 from wbc.balance.polygon import ConvexPolygon
 
 __all__ = ["allocate_cops", "cop_of_wrench", "realizable_alpha_range"]
@@ -87,35 +87,7 @@ def allocate_cops(
 def realizable_alpha_range(
     target: np.ndarray, sole0: ConvexPolygon, sole1: ConvexPolygon
 ) -> tuple[float, float] | None:
-    """Interval of α₀ for which eq. (1) can put the global COP at ``target``, COPs in the soles.
-
-    The set :math:`\\{(x, \\alpha_0) : x \\in \\alpha_0 S_0 + (1-\\alpha_0) S_1\\}` is the
-    convex hull of :math:`S_0 \\times \\{1\\}` and :math:`S_1 \\times \\{0\\}`; its slice at
-    :math:`x = p^d` is an
-    interval, read off the hull's facet inequalities :math:`n \\cdot (p^d, \\alpha_0) + b \\le 0`.
-    Returns None when the target is in neither's reach (outside the support polygon).
-    """
-    points = np.vstack(
-        [
-            np.hstack([sole0.vertices, np.ones((len(sole0.vertices), 1))]),
-            np.hstack([sole1.vertices, np.zeros((len(sole1.vertices), 1))]),
-        ]
-    )
-    try:
-        hull = ConvexHull(points)
-    except QhullError:
-        return None
-    lo, hi = 0.0, 1.0
-    d = np.asarray(target, float)
-    for nx, ny, nz, off in hull.equations:
-        rhs = -(off + nx * d[0] + ny * d[1])
-        if abs(nz) < 1e-12:
-            if rhs < -1e-9:
-                return None
-        elif nz > 0:
-            hi = min(hi, rhs / nz)
-        else:
-            lo = max(lo, rhs / nz)
-    if lo > hi + 1e-9:
-        return None
-    return lo, max(lo, hi)
+    """Interval of α₀ for which eq. (1) can put the global COP at ``target``, COPs in the soles
+    (:func:`wbc.balance.geometry.alpha_interval` on the two soles' facets, built here; the ICP
+    layer's per-phase geometry keeps them between ticks). None outside the support polygon."""
+    return alpha_interval(alpha_facets(sole0, sole1), target)

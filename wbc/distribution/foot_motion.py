@@ -7,16 +7,16 @@ desired classical sole acceleration (6,), LOCAL_WORLD_ALIGNED —
 * a stance foot: a PD pull back to its anchor (its position at the last touchdown) at rest, flat
   at its current yaw, so the term only corrects drift;
 * the swing foot: the swing trajectory's acceleration plus PD tracking
-  (:func:`~wbc.distribution.swing_control.foot_acceleration`).
+  (:func:`~wbc.tasks.foot_acceleration.foot_acceleration`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from wbc.control.stepping import ContactPlan
-from wbc.distribution.swing_control import FootGains, foot_acceleration
+from wbc.balance.contact_plan import ContactPlan
 from wbc.model.robot_model import RobotModel
+from wbc.tasks.foot_acceleration import FootGains, foot_acceleration
 
 __all__ = ["desired_foot_accelerations"]
 

@@ -2,7 +2,7 @@
 
 A strategy gets the updated :class:`~wbc.model.robot_model.RobotModel`, the layer's
 :class:`~wbc.balance.layer.BalanceOutput` (α already adjusted for the step phase) and the
-:class:`~wbc.control.stepping.ContactPlan`, and returns joint torques in the controller's order.
+:class:`~wbc.balance.contact_plan.ContactPlan`, and returns joint torques in the controller's order.
 """
 
 from __future__ import annotations
@@ -12,8 +12,8 @@ from typing import Protocol
 
 import numpy as np
 
+from wbc.balance.contact_plan import ContactPlan
 from wbc.balance.layer import BalanceOutput
-from wbc.control.stepping import ContactPlan
 from wbc.model.robot_model import RobotModel
 
 __all__ = ["Strategy", "StrategyResult"]

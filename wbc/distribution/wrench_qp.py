@@ -43,25 +43,23 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from wbc.balance.contact_plan import ContactPlan
 from wbc.balance.layer import BalanceOutput
-from wbc.constraints.contact_wrench_cone import ContactWrenchCone
-from wbc.control.stepping import ContactPlan, Phase
+from wbc.config.cone import ConeParams
+from wbc.config.tasks import WrenchQpTasks
+from wbc.constraints.contact_wrench_cone import make_cones, update_cones
 from wbc.distribution.contact_dynamics import torques_for_contact_wrenches
 from wbc.distribution.foot_motion import desired_foot_accelerations
 from wbc.distribution.strategy import StrategyResult
-from wbc.distribution.swing_control import FootGains
 from wbc.model.robot_model import RobotModel
 from wbc.qp.layout import VariableLayout
 from wbc.qp.problem import QpAssembler
 from wbc.qp.records import Objective
 from wbc.qp.solve import Solution, resolve_solver, solve_qp
+from wbc.tasks.foot_acceleration import FootGains
 
 __all__ = [
-    "ConeParams",
     "WrenchQp",
-    "make_cones",
-    "stance_min_force",
-    "update_cones",
     "vertical_shares",
     "wrench_about_point_matrix",
 ]
@@ -76,76 +74,6 @@ def wrench_about_point_matrix(origin: np.ndarray, point: np.ndarray) -> np.ndarr
     r = np.asarray(origin, float) - np.asarray(point, float)
     G[3:, :3] = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
     return G
-
-
-@dataclass(frozen=True)
-class ConeParams:
-    """Contact wrench cone of each foot.
-
-    Attributes:
-        mu: friction coefficient [-] (> 0).
-        n_facets: facets of the friction pyramid (>= 3), an inner approximation.
-        f_min: minimum normal force of a stance foot [N].
-        yaw_moment: bound the yaw moment (Caron et al. 2015) or leave it free.
-        min_share: in double support (outside a step's weight shift) each foot carries at least
-            this fraction of the weight, as in ``alpha_split``: with 5 N on it, the unloaded
-            foot of a wide stance slid and the robot stepped again and fell.
-        cop_margin: the COP rows use the sole shrunk by this much on every side [m]. With the
-            full sole the QP put both feet's COPs on their front edges during the paper's push
-            2; MuJoCo's feet then tipped a little and the measured COP fell 1–2 cm short of the
-            commanded one (``alpha_split`` keeps the same 1 cm, the layer's ``cop_margin``).
-    """
-
-    mu: float = 0.7
-    n_facets: int = 4
-    f_min: float = 5.0
-    yaw_moment: bool = True
-    cop_margin: float = 0.01
-    min_share: float = 0.05
-
-
-def stance_min_force(cone: ConeParams, weight: float, contacts: ContactPlan) -> float:
-    """Minimum normal force of a stance foot this tick [N] (see :attr:`ConeParams.min_share`).
-
-    Args:
-        cone: cone parameters.
-        weight: the robot's weight m g [N].
-        contacts: this tick's contact plan.
-    """
-    if all(contacts.stance) and contacts.phase is Phase.DOUBLE_SUPPORT:
-        return max(cone.f_min, cone.min_share * weight)
-    return cone.f_min
-
-
-def make_cones(
-    layout: VariableLayout, model: RobotModel, params: ConeParams
-) -> list[ContactWrenchCone]:
-    """One contact wrench cone per sole on ``layout``'s wrench blocks, on the sole shrunk by
-    ``params.cop_margin``."""
-    hx, hy = model.robot.sole_half_size()
-    half = (hx - params.cop_margin, hy - params.cop_margin)
-    yaw = "caron" if params.yaw_moment else "none"
-    return [
-        ContactWrenchCone(layout, i, half, params.mu, params.n_facets, params.f_min, yaw=yaw)
-        for i in range(len(model.sole_frame_ids))
-    ]
-
-
-def update_cones(
-    cones: list[ContactWrenchCone],
-    params: ConeParams,
-    model: RobotModel,
-    balance: BalanceOutput,
-    contacts: ContactPlan,
-) -> None:
-    """Rotate each cone into the ground frame under its sole, relax a swing foot's, and set the
-    stance feet's minimum normal force (with the layer's g: :math:`\\omega_0^2 z`)."""
-    weight = model.mass * balance.omega0**2 * float(balance.com[2])
-    f_min = stance_min_force(params, weight, contacts)
-    for cone, on in zip(cones, contacts.stance, strict=True):
-        cone.update(model)  # ground frame at the sole's yaw
-        cone.set_active(on)
-        cone.set_normal_force_bounds(f_min)
 
 
 def vertical_shares(wrenches: np.ndarray, fallback: np.ndarray) -> np.ndarray:
@@ -163,14 +91,11 @@ class WrenchQp:
         model: the controller's robot model (sizes the QP once).
         solver: QP solver name (any that qpsolvers has installed; ``proxsuite`` = ``proxqp``).
         cone: contact wrench cone parameters.
-        wrench_weight: weight of the W_act force rows [-].
-        moment_weight: weight of the W_act moment rows [-], relative to the force rows [1/m²].
-            The force moves the ICP (:math:`\\ddot c = F/m`); the moment about the COM only
-            turns the trunk. When W_act cannot be met (a single support's trunk moment beyond
-            what one sole can give), equal weights made the QP bend the force by 68 N to win
-            moment, and the ICP ran 5 cm past the step plan; 0.01 keeps the force.
-        alpha_weight: weight of the α target on the vertical-force ratio [-].
-        regularization: weight of :math:`\\lVert x - x_\\alpha \\rVert^2` [-].
+        tasks: weights of the W_act tracking (force rows; moment rows relative to them
+            [1/m²]: the force moves the ICP, the moment only turns the trunk — with equal
+            weights the QP bent the force by 68 N to win moment in single support and the ICP
+            ran 5 cm past the step plan), of the α target and of the regularisation
+            :math:`\\lVert x - x_\\alpha \\rVert^2`.
         torque_scale: fraction of the model's torque limits the output is clipped to.
         swing_gains, hold_gains: sole acceleration gains (as ``alpha_split``).
     """
@@ -178,10 +103,7 @@ class WrenchQp:
     model: RobotModel
     solver: str = "proxqp"
     cone: ConeParams = field(default_factory=ConeParams)
-    wrench_weight: float = 1.0
-    moment_weight: float = 0.01
-    alpha_weight: float = 1.0e-5
-    regularization: float = 1.0e-6
+    tasks: WrenchQpTasks = field(default_factory=WrenchQpTasks)
     torque_scale: float = 1.0
     swing_gains: FootGains = field(default_factory=FootGains)
     hold_gains: FootGains = field(
@@ -194,10 +116,11 @@ class WrenchQp:
         n_feet = len(self.model.sole_frame_ids)
         self.layout = VariableLayout([(f"w{i}", 6) for i in range(n_feet)])
         n = self.layout.size
-        self.wrench = Objective.zeros("wrench", 6, n, self.wrench_weight)
-        self.wrench.weight[3:] = self.wrench_weight * self.moment_weight
-        self.alpha = Objective.zeros("alpha", 1, n, self.alpha_weight)
-        weights = np.full(n, self.regularization)
+        tasks = self.tasks
+        self.wrench = Objective.zeros("wrench", 6, n, tasks.wrench.weight)
+        self.wrench.weight[3:] = tasks.wrench.weight * tasks.wrench.moment_weight
+        self.alpha = Objective.zeros("alpha", 1, n, tasks.alpha.weight)
+        weights = np.full(n, tasks.wrench_regularization.weight)
         self.reg = Objective("wrench_regularization", np.eye(n), np.zeros(n), weights)
         self.cones = make_cones(self.layout, self.model, self.cone)
         self.assembler = QpAssembler(

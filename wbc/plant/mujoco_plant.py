@@ -2,7 +2,9 @@
 
 The plant speaks Pinocchio conventions to the rest of wbc (see :mod:`wbc.plant.conventions`):
 :meth:`MujocoPlant.state` returns ``q`` (x, y, z, w quaternion) and ``v`` (base velocity in the base
-frame), and :meth:`MujocoPlant.step` takes joint torques in the controller's joint order.
+frame), and :meth:`MujocoPlant.step` takes joint torques in the controller's joint order. What a
+controller reads is :meth:`MujocoPlant.measure`, a :class:`~wbc.model.measurement.Measurement`
+with no MuJoCo type in it (the same record a real robot's driver fills).
 
 One :meth:`step` is one control period :math:`\\Delta t` made of ``substeps`` physics steps of
 :math:`\\Delta t / n`. The torque command is clamped to the motor limits (both commanded and
@@ -20,6 +22,7 @@ import numpy as np
 
 from wbc.exceptions import ModelError, SimulationDiverged
 from wbc.model.description import SOLE_FRAMES
+from wbc.model.measurement import Measurement
 from wbc.model.robot import Robot
 from wbc.plant.contact import ContactMeasurement, ContactSensor
 from wbc.plant.conventions import JointMap
@@ -68,6 +71,10 @@ class PlantState:
     def fallen(self) -> bool:
         """True when a fall was detected."""
         return self.fall_reason is not None
+
+    def measurement(self) -> Measurement:
+        """What a controller may read of this state: t, q, v and the feet's normal forces."""
+        return Measurement(self.t, self.q, self.v, self.contacts.normal_force)
 
 
 class MujocoPlant:
@@ -204,6 +211,17 @@ class MujocoPlant:
             fall_reason=fall,
         )
 
+    def measure(self) -> Measurement:
+        """The controller's input now: t, (q, v) in Pinocchio conventions, per-foot normal force.
+
+        The foot loads are those of the last tick's contact measurement (the forces that acted
+        during the tick), as :meth:`state` reports them; nothing of MuJoCo is in the record.
+        """
+        jmap = self.joint_map
+        q = jmap.q_pin(self.data.qpos)
+        v = jmap.v_pin(q, self.data.qvel)
+        return Measurement(self.time, q, v, self._contacts.normal_force)
+
     # --- stepping ------------------------------------------------------------------------------
     def step(self, tau: np.ndarray) -> PlantState:
         """Apply joint torques ``tau`` (controller order) for one control period.
@@ -234,14 +252,15 @@ class MujocoPlant:
         self,
         q: np.ndarray,
         settle_time: float = 0.0,
-        hold: Callable[[PlantState], np.ndarray] | None = None,
+        hold: Callable[[Measurement], np.ndarray] | None = None,
         kp: float = 800.0,
         kd: float = 40.0,
     ) -> PlantState:
         """Put the robot at configuration ``q`` at rest and let it settle on the ground.
 
-        During ``settle_time`` (no pushes) the joints are held by ``hold`` (a function of the
-        state returning joint torques), by default a joint PD
+        During ``settle_time`` (no pushes) the joints are held by ``hold`` (a function of a
+        :class:`~wbc.model.measurement.Measurement` returning joint torques, e.g. a controller's
+        ``compute``), by default a joint PD
         :math:`\\tau = k_p (q^{ref} - q) - k_d \\dot q`; then time restarts at 0. Settle with
         the controller that will run, so that nothing jumps when the run starts.
 
@@ -261,13 +280,14 @@ class MujocoPlant:
         saved, self._pushes = self._pushes, []
         self._tick = 0
         try:
-            state = self.state()
             for _ in range(round(settle_time / self.period)):
+                measurement = self.measure()
                 if hold is None:
-                    tau = kp * (q_ref - state.q[jmap.pin_q]) - kd * state.v[jmap.pin_v]
+                    q_now, v_now = measurement.q, measurement.v
+                    tau = kp * (q_ref - q_now[jmap.pin_q]) - kd * v_now[jmap.pin_v]
                 else:
-                    tau = hold(state)
-                state = self.step(tau)
+                    tau = hold(measurement)
+                self.step(tau)
         finally:
             self._pushes = saved
         self._tick = 0

@@ -141,6 +141,63 @@ class QpProblem:
             self.equality_violation(x), self.inequality_violation(x), self.bound_violation(x)
         )
 
+    def copy(self) -> QpProblem:
+        """A deep copy (own arrays), e.g. to record a tick's problem."""
+        return QpProblem(
+            H=self.H.copy(),
+            g=self.g.copy(),
+            A=self.A.copy(),
+            b=self.b.copy(),
+            C=self.C.copy(),
+            l=self.l.copy(),
+            u=self.u.copy(),
+            lb=self.lb.copy(),
+            ub=self.ub.copy(),
+        )
+
+    def zero_rows(self) -> tuple[np.ndarray, np.ndarray]:
+        """Masks of the all-zero (relaxed) rows: equality rows (me,) and inequality rows (mi,)."""
+        return ~self.A.any(axis=1), ~self.C.any(axis=1)
+
+    def trivial_infeasibility(
+        self,
+        tol: float,
+        zero_eq: np.ndarray | None = None,
+        zero_in: np.ndarray | None = None,
+    ) -> str | None:
+        """Why the problem is infeasible before any solver runs, or None.
+
+        Checks, in this order: a zero equality row with :math:`|b_i| > tol` (:math:`0 = b_i`),
+        crossed inequality sides (:math:`l_i > u_i`), a zero inequality row whose sides exclude
+        0 by more than ``tol``, crossed variable bounds (:math:`lb_j > ub_j`).
+
+        Args:
+            tol: accepted violation of a zero row [units of the row].
+            zero_eq: :meth:`zero_rows`' equality mask, if already computed.
+            zero_in: :meth:`zero_rows`' inequality mask, if already computed.
+
+        Returns:
+            A one-line reason naming the rows or variables, or None.
+        """
+        if zero_eq is None or zero_in is None:
+            zero_eq, zero_in = self.zero_rows()
+        # np.count_nonzero rather than ndarray.any: 0.5 µs instead of 1.7 µs a call here.
+        if np.count_nonzero(zero_eq):
+            bad = zero_eq & (np.abs(self.b) > tol)
+            if np.count_nonzero(bad):
+                return f"equality rows {np.flatnonzero(bad).tolist()} read 0 = b with b != 0"
+        crossed = self.l > self.u
+        if np.count_nonzero(crossed):
+            return f"inequality rows {np.flatnonzero(crossed).tolist()} have l > u"
+        if np.count_nonzero(zero_in):
+            bad = zero_in & ((self.l > tol) | (self.u < -tol))
+            if np.count_nonzero(bad):
+                return f"inequality rows {np.flatnonzero(bad).tolist()} read l <= 0 <= u, false"
+        crossed = self.lb > self.ub
+        if np.count_nonzero(crossed):
+            return f"variables {np.flatnonzero(crossed).tolist()} have lb > ub"
+        return None
+
     def validate(self) -> None:
         """Raise :class:`~wbc.exceptions.WbcError` on NaN data or crossed bounds.
 

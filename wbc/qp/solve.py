@@ -17,6 +17,10 @@ installed solver), or omitted when all are infinite.
 The result is not trusted: the primal residual is recomputed on the original problem and a
 "solved" answer whose residual exceeds ``primal_tol`` counts as not found.
 
+Every call converts the problem and builds the solver's workspace afresh. A controller solving
+a QP of one shape every tick should keep one persistent backend instead
+(:func:`wbc.qp.backends.make_backend`: workspaces kept, warm starts, the same :class:`Solution`).
+
 Solver notes (qpsolvers 4.13, measured on the tests' problems and on
 ``benchmarks/qp_assembly.py``'s):
 
@@ -32,8 +36,8 @@ Solver notes (qpsolvers 4.13, measured on the tests' problems and on
 - ``proxqp`` (alias ``proxsuite``; proximal augmented Lagrangian, dense backend): defaults here
   ``eps_abs=1e-10, eps_rel=0`` (one or two iterations more than 1e-9), which gives primal
   residuals ≲ 1e-10 and x within ~1e-9 on the tests' problems (3e-7 on the benchmark's,
-  |x| ≤ 300); the workspace is rebuilt at each call through qpsolvers (no persistent warm
-  start, so ``initvals`` helps little).
+  |x| ≤ 300); the workspace is rebuilt at each call (no persistent warm start, so
+  ``initvals`` helps little; :mod:`wbc.qp.backends` keeps one).
 - ``osqp`` (ADMM, first order): defaults here ``eps_abs=eps_rel=1e-9``, ``polishing=True``,
   ``max_iter=20000``, ``raise_error=False``. When polishing succeeds the result is exact to
   ~1e-15 (the tests' well-conditioned problems); when it fails (status "solved, polish
@@ -57,6 +61,7 @@ import qpsolvers
 import scipy.sparse as spa
 from qpsolvers.exceptions import ParamError, ProblemError, QPError
 
+from wbc.config.strategies import SOLVER_ALIASES
 from wbc.exceptions import InfeasibleProblem, SolverError, WbcError
 from wbc.qp.problem import QpProblem
 from wbc.qp.proxqp_backend import solve_proxqp
@@ -65,13 +70,12 @@ __all__ = [
     "DEFAULT_SETTINGS",
     "SOLVER_ALIASES",
     "Solution",
+    "installed_solvers",
     "known_solvers",
     "resolve_solver",
     "solve_qp",
 ]
 
-#: Accepted alternative names → qpsolvers' name.
-SOLVER_ALIASES: dict[str, str] = {"proxsuite": "proxqp"}
 
 #: Default settings per solver (overridden by the caller's keyword arguments).
 DEFAULT_SETTINGS: dict[str, dict[str, Any]] = {
@@ -89,6 +93,10 @@ DEFAULT_SETTINGS: dict[str, dict[str, Any]] = {
     },
     # ProxQP runs through wbc.qp.proxqp_backend (its PROXQP_SETTINGS apply).
 }
+
+
+#: Solvers that qpsolvers calls without the primal warm start ``initvals``.
+_IGNORES_INITVALS = frozenset({"quadprog"})
 
 
 def _dispatch(
@@ -117,6 +125,8 @@ class Solution:
         dual_residual: :math:`\\lVert H x + g + A^T y + G^T z + z_{box}\\rVert_\\infty`, None when
             the solver gives no multipliers.
         objective: :math:`\\tfrac12 x^T H x + g^T x` (``nan`` without x).
+        warm_started: x comes from a solve started at the previous tick's solution (a
+            persistent backend of :mod:`wbc.qp.backends`, or ``initvals`` given here).
     """
 
     x: np.ndarray
@@ -129,6 +139,12 @@ class Solution:
     primal_residual: float
     dual_residual: float | None
     objective: float
+    warm_started: bool = False
+
+
+def installed_solvers() -> tuple[str, ...]:
+    """The solvers qpsolvers can use here."""
+    return tuple(str(name) for name in qpsolvers.available_solvers)
 
 
 def known_solvers() -> tuple[str, ...]:
@@ -170,34 +186,25 @@ def _compact(problem: QpProblem, tol: float) -> tuple[Any, ...]:
         InfeasibleProblem: crossed bounds, or a zero row that cannot hold.
     """
     p = problem
+    zero_eq, zero_in = p.zero_rows()
+    reason = p.trivial_infeasibility(tol, zero_eq, zero_in)
+    if reason is not None:
+        raise InfeasibleProblem(reason)
     A, b = p.A, p.b
-    if A.shape[0]:
-        nonzero = A.any(axis=1)
-        if not nonzero.all():
-            bad = ~nonzero & (np.abs(b) > tol)
-            if bad.any():
-                rows = np.flatnonzero(bad).tolist()
-                raise InfeasibleProblem(f"equality rows {rows} read 0 = b with b != 0")
-            A, b = A[nonzero], b[nonzero]
+    if zero_eq.any():
+        keep = ~zero_eq
+        A, b = A[keep], b[keep]
     A_out = A if A.shape[0] else None
     b_out = b if A.shape[0] else None
 
     G_out = h_out = None
     C, l, u = p.C, p.l, p.u  # noqa: E741
     if C.shape[0]:
-        if (l > u).any():
-            rows = np.flatnonzero(l > u).tolist()
-            raise InfeasibleProblem(f"inequality rows {rows} have l > u")
         has_u = u < np.inf
         has_l = l > -np.inf
-        zero = ~C.any(axis=1)
-        if zero.any():
-            bad = zero & ((l > tol) | (u < -tol))
-            if bad.any():
-                rows = np.flatnonzero(bad).tolist()
-                raise InfeasibleProblem(f"inequality rows {rows} read l <= 0 <= u, false")
-            has_u &= ~zero
-            has_l &= ~zero
+        if zero_in.any():
+            has_u &= ~zero_in
+            has_l &= ~zero_in
         idx_u = has_u.nonzero()[0]
         idx_l = has_l.nonzero()[0]
         n_u = idx_u.shape[0]
@@ -213,9 +220,6 @@ def _compact(problem: QpProblem, tol: float) -> tuple[Any, ...]:
             h_out[n_u:] *= -1.0
 
     lb, ub = p.lb, p.ub
-    if (lb > ub).any():
-        idx = np.flatnonzero(lb > ub).tolist()
-        raise InfeasibleProblem(f"variables {idx} have lb > ub")
     lb_out = lb if (lb > -np.inf).any() else None
     ub_out = ub if (ub < np.inf).any() else None
     return G_out, h_out, A_out, b_out, lb_out, ub_out
@@ -232,6 +236,9 @@ def _status_and_iterations(name: str, result: qpsolvers.Solution) -> tuple[str, 
         return info.status.name, int(info.iter)
     if name == "quadprog" and "iterations" in extras:
         return "solved", int(np.atleast_1d(extras["iterations"])[0])
+    if name == "quadprog" and not result.found:
+        # qpsolvers returns "not found" only for quadprog's "no solution" error
+        return "no solution (quadprog: constraints inconsistent)", None
     if info is not None and hasattr(info, "iter"):
         return str(getattr(info, "status", "solved" if result.found else "failed")), int(info.iter)
     return ("solved" if result.found else "failed"), None
@@ -294,7 +301,9 @@ def solve_qp(
     except (QPError, ValueError) as e:
         raise SolverError(f"{name} failed: {e}") from e
 
+    warm_started = initvals is not None and name not in _IGNORES_INITVALS
     if initvals is not None and not result.found:
+        warm_started = False
         # A warm start far from the new optimum (a contact change) can make ProxQP stop with
         # PRIMAL_INFEASIBLE on a feasible problem (seen in the wrench QP after a touchdown):
         # retry once from a cold start before giving up.
@@ -332,6 +341,7 @@ def solve_qp(
         primal_residual=primal,
         dual_residual=dual_residual,
         objective=objective,
+        warm_started=warm_started,
     )
     if not found and raise_on_failure:
         raise InfeasibleProblem(

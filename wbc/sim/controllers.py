@@ -1,6 +1,7 @@
 """Controllers a scenario can run, behind one small interface for the runner and its log.
 
-Each one computes torques from the plant state and names the extra log columns it fills:
+Each one computes torques from a :class:`~wbc.model.measurement.Measurement` (what the plant or a
+real robot's driver reports, no simulator type) and names the extra log columns it fills:
 ``joint_pd`` none; ``balance`` the ICP layer's quantities (ICP, desired ICP and COP, case, α,
 stepping phase).
 """
@@ -12,15 +13,12 @@ from typing import Protocol
 
 import numpy as np
 
-from wbc.balance.layer import BalanceParams
-from wbc.balance.step_planner import StepLimits
-from wbc.config.scenario import BalanceControllerConfig, ControllerConfig, JointPdConfig
+from wbc.config.scenario import ControllerConfig, JointPdConfig
 from wbc.control.balance_controller import BalanceController
 from wbc.control.joint_pd import JointPD
-from wbc.control.stepping import SteppingParams
 from wbc.distribution.registry import make_strategy
+from wbc.model.measurement import Measurement
 from wbc.model.robot_model import RobotModel
-from wbc.plant.mujoco_plant import PlantState
 
 __all__ = ["BALANCE_COLUMNS", "BalanceRun", "ScenarioController", "make_controller"]
 
@@ -45,8 +43,8 @@ class ScenarioController(Protocol):
 
     extra_columns: tuple[str, ...]
 
-    def compute(self, state: PlantState) -> np.ndarray:
-        """Joint torques (nj,) [N m]; updates the model at the state."""
+    def compute(self, measurement: Measurement) -> np.ndarray:
+        """Joint torques (nj,) [N m]; updates the model at the measurement's (q, v)."""
         ...
 
     def extra_row(self) -> tuple[float | str, ...]:
@@ -63,8 +61,8 @@ class _JointPdRun:
     controller: JointPD
     extra_columns: tuple[str, ...] = ()
 
-    def compute(self, state: PlantState) -> np.ndarray:
-        return self.controller.compute(state.q, state.v)
+    def compute(self, measurement: Measurement) -> np.ndarray:
+        return self.controller.compute(measurement.q, measurement.v)
 
     def extra_row(self) -> tuple[float | str, ...]:
         return ()
@@ -78,8 +76,8 @@ class BalanceRun:
     controller: BalanceController
     extra_columns: tuple[str, ...] = BALANCE_COLUMNS
 
-    def compute(self, state: PlantState) -> np.ndarray:
-        return self.controller.compute(state)
+    def compute(self, measurement: Measurement) -> np.ndarray:
+        return self.controller.compute(measurement)
 
     def extra_row(self) -> tuple[float | str, ...]:
         b = self.controller.last_balance
@@ -109,15 +107,5 @@ def make_controller(
     """Controller for a scenario's ``controller`` section; ``q_ref`` (nj,) is the stance posture."""
     if isinstance(config, JointPdConfig):
         return _JointPdRun(JointPD(model, q_ref, config.kp, config.kd, config.gravity_compensation))
-    if isinstance(config, BalanceControllerConfig):
-        icp = config.icp
-        # The YAML record mirrors BalanceParams field for field (kept import-light: reading a
-        # scenario loads no numerics); the test below checks the two stay in step.
-        params = BalanceParams(
-            **icp.model_dump(exclude={"step_limits"}),
-            step_limits=StepLimits(**icp.step_limits.model_dump()),
-        )
-        stepping = SteppingParams(**config.stepping.model_dump())
-        strategy = make_strategy(config, model, q_ref)
-        return BalanceRun(BalanceController(model, strategy, params, stepping))
-    raise TypeError(f"no controller for {type(config).__name__}")  # pragma: no cover
+    strategy = make_strategy(config, model, q_ref)
+    return BalanceRun(BalanceController(model, strategy, config.icp, config.stepping))

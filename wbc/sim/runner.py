@@ -1,8 +1,8 @@
 """Scenario runner: builds robot, stance, plant and controller from a :class:`Scenario` and runs it.
 
-One tick: ``plant.state`` → controller → ``plant.step`` → recorder row. The run stops at the end
+One tick: ``plant.measure()`` → controller → ``plant.step`` → recorder row. The run stops at the end
 of the scenario or at the first detected fall. A :class:`RunSummary` is returned (and printed by
-``wbc run``).
+``wbc run``, which also draws the figures: the runner does not import ``wbc.report``).
 """
 
 from __future__ import annotations
@@ -15,15 +15,13 @@ from pathlib import Path
 
 import numpy as np
 
-from wbc.config.scenario import ControllerConfig, Scenario
-from wbc.config.task_stack import check_frames
+from wbc.config.scenario import ControllerConfig, Scenario, check_frames
 from wbc.exceptions import ModelError
 from wbc.model.robot import Robot, load_robot
 from wbc.model.robot_model import RobotModel
 from wbc.model.stance import compute_stance
 from wbc.plant.mujoco_plant import MujocoPlant, PlantState
 from wbc.plant.push import Push
-from wbc.report.fig7 import plot_fig7
 from wbc.sim.controllers import BalanceRun, ScenarioController, make_controller
 from wbc.sim.recorder import Recorder
 
@@ -59,7 +57,9 @@ class RunSummary:
         ticks: control ticks run.
         wall_time: wall-clock time of the loop [s].
         log_path: the CSV log.
-        figures: the Fig. 7 PNGs (balance-controller runs), else empty.
+        push_windows: ``(start, end)`` [s] of each push, for the figures ``wbc run`` draws.
+        sz_ratio: the balance layer's SZ scale factor; None when the run has no balance layer
+            (no Fig. 7).
     """
 
     scenario: str
@@ -75,7 +75,8 @@ class RunSummary:
     ticks: int
     wall_time: float
     log_path: Path
-    figures: tuple[Path, ...] = ()
+    push_windows: tuple[tuple[float, float], ...] = ()
+    sz_ratio: float | None = None
 
     def lines(self) -> list[str]:
         """Human-readable summary lines."""
@@ -93,7 +94,6 @@ class RunSummary:
             f"base drift    {self.max_base_drift * 100:.2f} cm max (horizontal)",
             f"COM speed     {self.max_com_speed:.3f} m/s max (horizontal)",
             f"log           {self.log_path}",
-            *(f"figure        {path}" for path in self.figures),
         ]
 
 
@@ -240,7 +240,7 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
         (out / POLYGON_FILE).open("w", buffering=1, encoding="utf-8") as polygons,
     ):
         for tick in range(1, ticks + 1):
-            tau = control(state)  # also updates the model at the state's (q, v)
+            tau = control(plant.measure())  # also updates the model at the measured (q, v)
             t, base = state.t, state.q[:3].copy()
             com, vcom, extra = model.com.copy(), model.vcom.copy(), controller.extra_row()
             polygon = controller.support_polygon()
@@ -276,11 +276,9 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
         if scenario.pushes
         else np.zeros(3)
     )
-    figures: tuple[Path, ...] = ()
-    if isinstance(controller, BalanceRun):
-        windows = [(p.start, p.end) for p in scenario.pushes]
-        sz_ratio = controller.controller.layer.params.sz_ratio
-        figures = tuple(plot_fig7(out, windows, sz_ratio))
+    sz_ratio = (
+        controller.controller.layer.params.sz_ratio if isinstance(controller, BalanceRun) else None
+    )
     return RunSummary(
         scenario=scenario.name,
         robot=robot.name,
@@ -295,5 +293,6 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
         ticks=tick,
         wall_time=wall,
         log_path=out / LOG_FILE,
-        figures=figures,
+        push_windows=tuple((p.start, p.end) for p in scenario.pushes),
+        sz_ratio=sz_ratio,
     )

@@ -1,7 +1,10 @@
 """Tasks of the whole-body QP: weighted residuals filled in place from the robot model each tick.
 
 Each task owns a fixed-size :class:`~wbc.qp.records.Objective`; tasks on the joint accelerations
-share the residual form :math:`J\\dot v + \\dot J v - a^d` (see :mod:`wbc.tasks.base`).
+share the residual form :math:`J\\dot v + \\dot J v - a^d` (see :mod:`wbc.tasks.base`). Every
+task takes its gains and weight as keyword arguments (their defaults live in
+:mod:`wbc.config.tasks`), has one reference setter, ``set_reference``, and raises
+:class:`~wbc.exceptions.ReferenceNotSet` when updated before it.
 """
 
 from wbc.tasks.angular_momentum import AngularMomentumTask

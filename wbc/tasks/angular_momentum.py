@@ -30,8 +30,8 @@ class AngularMomentumTask(AccelerationTask):
     Args:
         layout: decision-vector layout (uses ``dv``).
         weight: weight [1/(N m)²], scalar or per axis.
-        gain: damping :math:`K_L` [1/s], scalar or per axis, >= 0.
         priority: hierarchy level.
+        kd: damping :math:`K_L` [1/s], scalar or per axis, >= 0.
         name: label.
 
     Attributes:
@@ -41,24 +41,25 @@ class AngularMomentumTask(AccelerationTask):
     def __init__(
         self,
         layout: VariableLayout,
-        weight: ArrayLike = 1.0,
-        gain: ArrayLike = 10.0,
-        priority: int = 1,
+        *,
+        weight: ArrayLike,
+        priority: int,
+        kd: ArrayLike,
         name: str = "angular_momentum",
     ) -> None:
-        super().__init__(layout, 3, weight, priority, name)
-        self.gain = np.zeros(3)
-        self.set_gain(gain)
+        super().__init__(layout, 3, weight=weight, priority=priority, name=name)
+        self.kd = np.zeros(3)
+        self.set_gains(kd=kd)
         self.momentum_ref = np.zeros(3)
         self.rate_ff = np.zeros(3)
         self.momentum = np.zeros(3)
 
-    def set_gain(self, gain: ArrayLike) -> None:
+    def set_gains(self, *, kd: ArrayLike) -> None:
         """Damping :math:`K_L` [1/s], scalar or per axis (3,), >= 0."""
-        self.gain[:] = vector_parameter(gain, 3, f"{self.name}: gain", nonnegative=True)
+        self.kd[:] = vector_parameter(kd, 3, f"{self.name}: kd", nonnegative=True)
 
     def set_reference(self, momentum: ArrayLike = 0.0, rate: ArrayLike = 0.0) -> None:
-        """Reference angular momentum about the COM, world axes.
+        """Reference angular momentum about the COM, world axes (no arguments: damp to zero).
 
         Args:
             momentum: :math:`L^d` (3,) [kg m²/s].
@@ -66,9 +67,10 @@ class AngularMomentumTask(AccelerationTask):
         """
         self.momentum_ref[:] = vector_parameter(momentum, 3, f"{self.name}: momentum")
         self.rate_ff[:] = vector_parameter(rate, 3, f"{self.name}: rate")
+        self._mark_reference_set()
 
     def _compute(self, model: RobotModel) -> None:
         self.jacobian[:] = model.A_G[3:]
         self.drift[:] = model.A_G_drift[3:]
         np.dot(self.jacobian, model.v, out=self.momentum)
-        self.desired[:] = self.rate_ff - self.gain * (self.momentum - self.momentum_ref)
+        self.desired[:] = self.rate_ff - self.kd * (self.momentum - self.momentum_ref)

@@ -17,16 +17,32 @@ with :math:`J` (m, nv) the Jacobian of its task quantity e(q), :math:`\\dot J v`
 
 An inactive task keeps its shape: its rows are zeroed (0 = 0) and :meth:`Task.update` leaves
 them so until :meth:`Task.set_active` turns it back on.
+
+Conventions every task follows (and a user's own task should too):
+
+* gains and weights are keyword arguments; weight and priority have no default here: their
+  defaults live in one place, the task's record of :mod:`wbc.config.tasks`;
+* the reference is set with one method name, ``set_reference(...)``;
+* **a reference that was never set**: :meth:`Task.update` of an active task raises
+  :class:`~wbc.exceptions.ReferenceNotSet` until ``set_reference`` has been called once (an
+  inactive task needs none). Where a task has a neutral reference (hold the current value,
+  zero, upright) its ``set_reference()`` with no arguments sets it; a subclass's
+  ``set_reference`` ends with :meth:`Task._mark_reference_set`.
+
+A task of one's own subclasses :class:`AccelerationTask` and writes, in ``_compute(model)``, its
+Jacobian J, its drift :math:`\\dot J v` and its desired task acceleration :math:`a^d`; the base
+class turns them into the QP rows (``examples/custom_task.py``).
 """
 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from wbc.exceptions import WbcError
+from wbc.exceptions import ReferenceNotSet, WbcError
 from wbc.model.robot_model import RobotModel
 from wbc.qp.layout import VariableLayout
 from wbc.qp.records import Objective
@@ -85,23 +101,27 @@ class Task(ABC):
         layout: the layout it was built for.
     """
 
+    #: Whether the task keeps its columns on a released (swing) contact's wrench block. A
+    #: formulation zeroes those columns in every other task after :meth:`update`: a swing
+    #: foot's wrench serves no task, and a regularisation that sees it holds it at zero.
+    sees_released_wrenches: ClassVar[bool] = False
+
     def __init__(
         self,
         layout: VariableLayout,
         rows: int,
-        weight: ArrayLike = 1.0,
-        priority: int = 1,
+        *,
+        weight: ArrayLike,
+        priority: int,
         name: str = "task",
     ) -> None:
-        if isinstance(priority, bool) or not isinstance(priority, int | np.integer):
-            raise WbcError(f"task {name!r}: priority must be an integer, got {priority!r}")
-        if priority < 0:
-            raise WbcError(f"task {name!r}: priority must be >= 0, got {priority}")
         if rows <= 0:
             raise WbcError(f"task {name!r}: row count must be > 0, got {rows}")
         self.layout = layout
-        self.objective = Objective.zeros(name, rows, layout.size, 0.0, int(priority))
+        self.objective = Objective.zeros(name, rows, layout.size, 0.0, 0)
         self._active = True
+        self._has_reference = False
+        self.set_priority(priority)
         self.set_weight(weight)
 
     @property
@@ -129,6 +149,23 @@ class Task(ABC):
         """Whether :meth:`update` fills the rows."""
         return self._active
 
+    @property
+    def has_reference(self) -> bool:
+        """Whether ``set_reference`` was called (see :class:`~wbc.exceptions.ReferenceNotSet`)."""
+        return self._has_reference
+
+    def set_priority(self, priority: int) -> None:
+        """Set the level in a strict hierarchy: an integer >= 0 (0 = most important)."""
+        if isinstance(priority, bool) or not isinstance(priority, int | np.integer):
+            raise WbcError(f"task {self.name!r}: priority must be an integer, got {priority!r}")
+        if priority < 0:
+            raise WbcError(f"task {self.name!r}: priority must be >= 0, got {priority}")
+        self.objective.priority = int(priority)
+
+    def _mark_reference_set(self) -> None:
+        """Record that the reference is set (the last line of a ``set_reference``)."""
+        self._has_reference = True
+
     def set_weight(self, weight: ArrayLike) -> None:
         """Set the weight [-]: a scalar or one value per row, all >= 0."""
         self.objective.weight[:] = vector_parameter(
@@ -150,8 +187,16 @@ class Task(ABC):
 
         Returns:
             The task's own :attr:`objective` (same arrays every tick).
+
+        Raises:
+            ReferenceNotSet: the task is active and ``set_reference`` was never called.
         """
         if self._active:
+            if not self._has_reference:
+                raise ReferenceNotSet(
+                    f"task {self.name!r} ({type(self).__name__}): update() before its reference "
+                    f"was set; call set_reference(...) first"
+                )
             self._fill(model)
         return self.objective
 
@@ -181,11 +226,12 @@ class AccelerationTask(Task):
         self,
         layout: VariableLayout,
         rows: int,
-        weight: ArrayLike = 1.0,
-        priority: int = 1,
+        *,
+        weight: ArrayLike,
+        priority: int,
         name: str = "task",
     ) -> None:
-        super().__init__(layout, rows, weight, priority, name)
+        super().__init__(layout, rows, weight=weight, priority=priority, name=name)
         self._dv = layout.slice("dv")
         self._nv = self._dv.stop - self._dv.start
         self.jacobian = np.zeros((rows, self._nv))  # (m, nv)

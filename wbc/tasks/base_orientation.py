@@ -11,14 +11,15 @@ error, a rotation vector in world axes (:math:`R^d = \\exp([e_R]_\\times) R`),
 
 .. math:: e_R = \\log(R^d R^T) \\quad [rad]
 
-(the convention of :mod:`wbc.distribution.swing_control`). The reference is
+(the convention of :mod:`wbc.tasks.foot_acceleration`). The reference is
 
 - a given rotation :math:`R^d`, or
 - upright at a given yaw ψ: :math:`R^d = R_z(ψ)`, or
-- by default upright keeping the current heading: the smallest rotation that takes the base z
-  axis :math:`z_b` to the world z axis, :math:`e_R = \\operatorname{atan2}(\\lVert z_b \\times
-  e_z\\rVert, z_b \\cdot e_z)\\, \\frac{z_b \\times e_z}{\\lVert z_b \\times e_z\\rVert}`, which
-  has no vertical component: the task corrects tilt only (and damps every angular rate).
+- with neither (``set_reference()``), upright keeping the current heading: the smallest
+  rotation that takes the base z axis :math:`z_b` to the world z axis,
+  :math:`e_R = \\operatorname{atan2}(\\lVert z_b \\times e_z\\rVert, z_b \\cdot e_z)\\,
+  \\frac{z_b \\times e_z}{\\lVert z_b \\times e_z\\rVert}`, which has no vertical
+  component: the task corrects tilt only (and damps every angular rate).
 
 For a free-flyer root :math:`\\omega = R\\,v_{3:6}`, so :math:`J_{base,ang} = [0\\;R\\;0]` and the
 drift is 0; the task still reads both from :class:`~wbc.model.robot_model.RobotModel`.
@@ -64,9 +65,10 @@ class BaseOrientationTask(AccelerationTask):
     Args:
         layout: decision-vector layout (uses ``dv``).
         weight: weight [-], scalar or per axis.
+        priority: hierarchy level.
         kp: orientation gain [1/s²], scalar or per axis, >= 0.
         kd: angular velocity gain [1/s], scalar or per axis, >= 0.
-        priority: hierarchy level.
+        frame: the oriented frame, any frame fixed to the root body; None: the base body frame.
         name: label.
 
     Attributes:
@@ -76,31 +78,32 @@ class BaseOrientationTask(AccelerationTask):
     def __init__(
         self,
         layout: VariableLayout,
-        weight: ArrayLike = 1.0,
-        kp: ArrayLike = 100.0,
-        kd: ArrayLike = 20.0,
-        priority: int = 1,
+        *,
+        weight: ArrayLike,
+        priority: int,
+        kp: ArrayLike,
+        kd: ArrayLike,
+        frame: str | None,
         name: str = "base_orientation",
-        frame: str | None = None,
     ) -> None:
-        super().__init__(layout, 3, weight, priority, name)
+        super().__init__(layout, 3, weight=weight, priority=priority, name=name)
         #: the oriented frame: any frame fixed to the root body (None: the base body frame)
         self.frame = frame
         self.kp = np.zeros(3)
         self.kd = np.zeros(3)
-        self.set_gains(kp, kd)
+        self.set_gains(kp=kp, kd=kd)
         self.rotation_ref: np.ndarray | None = None  # None: upright, current heading
         self.angular_velocity_ref = np.zeros(3)
         self.angular_acceleration_ff = np.zeros(3)
         self.error = np.zeros(3)
         self._frame_rotation: np.ndarray | None = None  # base body frame in its joint frame
 
-    def set_gains(self, kp: ArrayLike, kd: ArrayLike) -> None:
+    def set_gains(self, *, kp: ArrayLike, kd: ArrayLike) -> None:
         """PD gains: kp [1/s²], kd [1/s], scalars or per axis (3,), >= 0."""
         self.kp[:] = vector_parameter(kp, 3, f"{self.name}: kp", nonnegative=True)
         self.kd[:] = vector_parameter(kd, 3, f"{self.name}: kd", nonnegative=True)
 
-    def set_target(
+    def set_reference(
         self,
         rotation: ArrayLike | None = None,
         yaw: float | None = None,
@@ -108,6 +111,8 @@ class BaseOrientationTask(AccelerationTask):
         angular_acceleration: ArrayLike = 0.0,
     ) -> None:
         """Reference orientation (see the module docstring); give at most one of rotation, yaw.
+
+        With neither: upright at the current heading (the task corrects tilt only).
 
         Args:
             rotation: :math:`R^d` (3, 3), base to world.
@@ -137,6 +142,7 @@ class BaseOrientationTask(AccelerationTask):
         self.angular_acceleration_ff[:] = vector_parameter(
             angular_acceleration, 3, f"{self.name}: angular_acceleration"
         )
+        self._mark_reference_set()
 
     def base_frame_rotation(self, model: RobotModel) -> np.ndarray:
         """Rotation (3, 3) of the base body frame, body to world."""

@@ -36,39 +36,40 @@ class ComTask(AccelerationTask):
     Args:
         layout: decision-vector layout (uses ``dv``).
         weight: weight [-], scalar or per axis (3,).
-        kp: position gain [1/s²], scalar or per axis (3,).
-        kd: velocity gain [1/s], scalar or per axis (3,).
         priority: hierarchy level (0 = most important).
+        kp: position gain [1/s²], scalar or per axis (3,); 0 (no feedback) unless given.
+        kd: velocity gain [1/s], scalar or per axis (3,); 0 unless given.
         name: label.
         mode: ``"acceleration"`` (rows in m/s²) or ``"linear_momentum"`` (rows times the mass, N).
 
-    Until :meth:`set_reference` gives a position, the reference position is the COM at the first
-    :meth:`update` (hold), with zero reference velocity and feed-forward acceleration.
+    ``wbc_qp``'s COM task has no gains (its record, :class:`~wbc.config.tasks.ComTaskParams`,
+    has none): the ICP layer gives the acceleration as a feed-forward.
     """
 
     def __init__(
         self,
         layout: VariableLayout,
-        weight: ArrayLike = 1.0,
+        *,
+        weight: ArrayLike,
+        priority: int,
         kp: ArrayLike = 0.0,
         kd: ArrayLike = 0.0,
-        priority: int = 1,
         name: str = "com",
         mode: Literal["acceleration", "linear_momentum"] = "acceleration",
     ) -> None:
         if mode not in _MODES:
             raise WbcError(f"ComTask mode {mode!r} unknown; modes are: {', '.join(_MODES)}")
-        super().__init__(layout, 3, weight, priority, name)
+        super().__init__(layout, 3, weight=weight, priority=priority, name=name)
         self.mode = mode
         self.kp = np.zeros(3)
         self.kd = np.zeros(3)
-        self.set_gains(kp, kd)
+        self.set_gains(kp=kp, kd=kd)
         self.position_ref = np.zeros(3)
         self.velocity_ref = np.zeros(3)
         self.acceleration_ff = np.zeros(3)
         self._hold_current = True
 
-    def set_gains(self, kp: ArrayLike, kd: ArrayLike) -> None:
+    def set_gains(self, *, kp: ArrayLike, kd: ArrayLike) -> None:
         """PD gains: kp [1/s²], kd [1/s], scalars or per axis (3,), >= 0."""
         self.kp[:] = vector_parameter(kp, 3, f"{self.name}: kp", nonnegative=True)
         self.kd[:] = vector_parameter(kd, 3, f"{self.name}: kd", nonnegative=True)
@@ -76,25 +77,25 @@ class ComTask(AccelerationTask):
     def set_reference(
         self,
         position: ArrayLike | None = None,
-        velocity: ArrayLike | None = None,
-        acceleration: ArrayLike | None = None,
+        velocity: ArrayLike = 0.0,
+        acceleration: ArrayLike = 0.0,
     ) -> None:
-        """Reference COM trajectory, world axes; an argument left None keeps its value.
+        """Reference COM trajectory, world axes (every call sets all three).
 
         Args:
-            position: :math:`c^d` (3,) [m].
+            position: :math:`c^d` (3,) [m]; None: hold the COM where it is at the next
+                :meth:`update`.
             velocity: :math:`\\dot c^d` (3,) [m/s].
             acceleration: feed-forward :math:`\\ddot c^{ff}` (3,) [m/s²].
         """
-        if position is not None:
+        if position is None:
+            self._hold_current = True
+        else:
             self.position_ref[:] = vector_parameter(position, 3, f"{self.name}: position")
             self._hold_current = False
-        if velocity is not None:
-            self.velocity_ref[:] = vector_parameter(velocity, 3, f"{self.name}: velocity")
-        if acceleration is not None:
-            self.acceleration_ff[:] = vector_parameter(
-                acceleration, 3, f"{self.name}: acceleration"
-            )
+        self.velocity_ref[:] = vector_parameter(velocity, 3, f"{self.name}: velocity")
+        self.acceleration_ff[:] = vector_parameter(acceleration, 3, f"{self.name}: acceleration")
+        self._mark_reference_set()
 
     def _compute(self, model: RobotModel) -> None:
         if self._hold_current:

@@ -27,7 +27,8 @@ residual is
 
 zero exactly when the COP is at :math:`p^d` (for :math:`f_z \\ne 0`); the cost is
 :math:`\\tfrac12 w f_z^2 \\lVert p - p^d \\rVert^2`. Every wrench block of the layout counts: a
-strategy zeroes a swing foot's columns (``wbc_qp`` does, after :meth:`update`).
+strategy zeroes a swing foot's columns (``wbc_qp``'s formulation does it for every task but the
+wrench regularisation, after :meth:`update`).
 """
 
 from __future__ import annotations
@@ -53,24 +54,24 @@ class CopTask(Task):
         name: label.
 
     Raises:
-        WbcError: the layout has no wrench block, or :meth:`update` runs before
-            :meth:`set_reference`.
+        WbcError: the layout has no wrench block.
+        ReferenceNotSet: :meth:`update` before :meth:`set_reference` (no neutral COP).
     """
 
     def __init__(
         self,
         layout: VariableLayout,
-        weight: ArrayLike = 1.0,
-        priority: int = 1,
+        *,
+        weight: ArrayLike,
+        priority: int,
         name: str = "cop",
     ) -> None:
-        super().__init__(layout, 2, weight, priority, name)
+        super().__init__(layout, 2, weight=weight, priority=priority, name=name)
         self.n_feet = count_feet(layout)
         if self.n_feet == 0:
             raise WbcError(f"{name}: the layout has no wrench block w0; blocks: {layout.names}")
         self._wrench = [layout.wrench(i) for i in range(self.n_feet)]
         self.point = np.zeros(3)  # P = (p_x, p_y, z_ground) [m]
-        self._has_reference = False
 
     def set_reference(self, cop: ArrayLike, ground_height: float = 0.0) -> None:
         """Desired COP.
@@ -81,11 +82,9 @@ class CopTask(Task):
         """
         self.point[:2] = vector_parameter(cop, 2, f"{self.name}: cop")
         self.point[2] = float(vector_parameter(ground_height, 1, f"{self.name}: ground_height")[0])
-        self._has_reference = True
+        self._mark_reference_set()
 
     def _fill(self, model: RobotModel) -> None:
-        if not self._has_reference:
-            raise WbcError(f"{self.name}: call set_reference(cop) before update")
         if len(model.sole_placements_world) < self.n_feet:
             raise WbcError(
                 f"{self.name}: layout has {self.n_feet} wrench blocks, "

@@ -43,41 +43,42 @@ class FootContactTask(AccelerationTask):
     Args:
         layout: decision-vector layout (uses ``dv``).
         foot: sole index (0 = left, 1 = right).
-        weight: weight [-], scalar or per row (6,).
+        weight: weight [-], scalar or per row (6,) (unused when the rows are a hard equality).
+        priority: hierarchy level.
         kp: position gain [1/s²].
         kd: linear velocity gain [1/s].
-        kp_rot: orientation gain [1/s²] (default: kp).
-        kd_rot: angular velocity gain [1/s] (default: kd).
-        priority: hierarchy level (default 0: contacts first).
+        kp_rot: orientation gain [1/s²] (None: kp).
+        kd_rot: angular velocity gain [1/s] (None: kd).
         name: label (default ``contact{foot}``).
 
-    The anchor is the sole placement at the first :meth:`update` after construction or after
-    :meth:`set_anchor` without a placement.
+    The anchor is given by :meth:`set_reference`; without a placement it is the sole placement
+    at the next :meth:`update`.
     """
 
     def __init__(
         self,
         layout: VariableLayout,
         foot: int,
-        weight: ArrayLike = 1.0,
-        kp: float = 0.0,
-        kd: float = 0.0,
+        *,
+        weight: ArrayLike,
+        priority: int,
+        kp: float,
+        kd: float,
         kp_rot: float | None = None,
         kd_rot: float | None = None,
-        priority: int = 0,
         name: str | None = None,
     ) -> None:
         if isinstance(foot, bool) or not isinstance(foot, int | np.integer) or foot < 0:
             raise WbcError(f"FootContactTask: foot must be an index >= 0, got {foot!r}")
-        super().__init__(layout, 6, weight, priority, name or f"contact{foot}")
+        super().__init__(layout, 6, weight=weight, priority=priority, name=name or f"contact{foot}")
         self.foot = int(foot)
         self.kp = self.kd = self.kp_rot = self.kd_rot = 0.0
-        self.set_gains(kp, kd, kp_rot, kd_rot)
+        self.set_gains(kp=kp, kd=kd, kp_rot=kp_rot, kd_rot=kd_rot)
         self.anchor: pin.SE3 | None = None
         self._equality = Equality(self.name, self.objective.A, self.objective.b)
 
     def set_gains(
-        self, kp: float, kd: float, kp_rot: float | None = None, kd_rot: float | None = None
+        self, *, kp: float, kd: float, kp_rot: float | None = None, kd_rot: float | None = None
     ) -> None:
         """Drift-correction gains [1/s², 1/s]; the rotational ones default to the linear ones."""
         self.kp = _gain(kp, f"{self.name}: kp")
@@ -88,9 +89,10 @@ class FootContactTask(AccelerationTask):
         if self._rigid:
             self.desired[:] = 0.0
 
-    def set_anchor(self, placement: pin.SE3 | None = None) -> None:
+    def set_reference(self, placement: pin.SE3 | None = None) -> None:
         """Anchor sole placement (world); None: the sole's placement at the next update."""
         self.anchor = None if placement is None else pin.SE3(placement)
+        self._mark_reference_set()
 
     def equality(self) -> Equality:
         """The rows as a hard constraint :math:`J_i\\dot v = a_i - \\dot J_i v` (shared arrays)."""

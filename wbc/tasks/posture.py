@@ -28,59 +28,62 @@ class PostureTask(AccelerationTask):
     Args:
         layout: decision-vector layout (uses ``dv``; ``tau`` gives the joint count).
         weight: weight [-], scalar or per joint.
+        priority: hierarchy level.
         kp: position gain [1/s²], scalar or per joint, >= 0.
         kd: velocity gain [1/s], scalar or per joint, >= 0.
-        priority: hierarchy level.
         name: label.
-
-    Until :meth:`set_reference` is called the reference posture is the joint configuration at
-    the first :meth:`update` (hold), with zero reference velocity and acceleration.
     """
 
     def __init__(
         self,
         layout: VariableLayout,
-        weight: ArrayLike = 1.0,
-        kp: ArrayLike = 100.0,
-        kd: ArrayLike = 20.0,
-        priority: int = 1,
+        *,
+        weight: ArrayLike,
+        priority: int,
+        kp: ArrayLike,
+        kd: ArrayLike,
         name: str = "posture",
     ) -> None:
         nj = block_size(layout, "tau")
-        super().__init__(layout, nj, weight, priority, name)
+        super().__init__(layout, nj, weight=weight, priority=priority, name=name)
         self.n_joints = nj
         self.kp = np.zeros(nj)
         self.kd = np.zeros(nj)
-        self.set_gains(kp, kd)
+        self.set_gains(kp=kp, kd=kd)
         self.positions_ref = np.zeros(nj)
         self.velocities_ref = np.zeros(nj)
         self.accelerations_ff = np.zeros(nj)
         self._hold_current = True
         self._selection_ready = False
 
-    def set_gains(self, kp: ArrayLike, kd: ArrayLike) -> None:
+    def set_gains(self, *, kp: ArrayLike, kd: ArrayLike) -> None:
         """PD gains: kp [1/s²], kd [1/s], scalars or per joint (nj,), >= 0."""
         self.kp[:] = vector_parameter(kp, self.n_joints, f"{self.name}: kp", nonnegative=True)
         self.kd[:] = vector_parameter(kd, self.n_joints, f"{self.name}: kd", nonnegative=True)
 
     def set_reference(
         self,
-        positions: ArrayLike,
+        positions: ArrayLike | None = None,
         velocities: ArrayLike = 0.0,
         accelerations: ArrayLike = 0.0,
     ) -> None:
         """Reference joint trajectory, controller joint order.
 
         Args:
-            positions: :math:`q^{ref}` (nj,) [rad].
+            positions: :math:`q^{ref}` (nj,) [rad]; None: hold the joint configuration of the
+                next :meth:`update`.
             velocities: :math:`v^{ref}` (nj,) [rad/s].
             accelerations: feed-forward :math:`\\ddot q^{ff}` (nj,) [rad/s²].
         """
         n = self.n_joints
-        self.positions_ref[:] = vector_parameter(positions, n, f"{self.name}: positions")
+        if positions is None:
+            self._hold_current = True
+        else:
+            self.positions_ref[:] = vector_parameter(positions, n, f"{self.name}: positions")
+            self._hold_current = False
         self.velocities_ref[:] = vector_parameter(velocities, n, f"{self.name}: velocities")
         self.accelerations_ff[:] = vector_parameter(accelerations, n, f"{self.name}: accelerations")
-        self._hold_current = False
+        self._mark_reference_set()
 
     def _compute(self, model: RobotModel) -> None:
         joints_v = model.actuated_v

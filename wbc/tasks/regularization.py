@@ -4,10 +4,10 @@ Each is an identity residual on its block,
 
 .. math:: A_{[:, block]} = I, \\qquad b = x^{ref}_{block}, \\qquad A x - b = x_{block} - x^{ref}
 
-- :class:`TorqueRegularization`: :math:`\\tau \\to \\tau^{ref}` (nj rows [N m], default 0);
+- :class:`TorqueRegularization`: :math:`\\tau \\to \\tau^{ref}` (nj rows [N m]);
 - :class:`WrenchRegularization`: every foot wrench :math:`w_i \\to w_i^{ref}` (6 rows per foot:
   force [N], moment about the sole origin [N m], world axes), with per-component weights;
-- :class:`AccelerationRegularization`: :math:`\\dot v \\to \\dot v^{ref}` (nv rows, default 0),
+- :class:`AccelerationRegularization`: :math:`\\dot v \\to \\dot v^{ref}` (nv rows),
   an :class:`~wbc.tasks.base.AccelerationTask` with J = I and zero drift.
 
 A small weight makes the QP strictly convex and picks, among equally good solutions, the one
@@ -15,6 +15,8 @@ nearest the reference.
 """
 
 from __future__ import annotations
+
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -40,17 +42,22 @@ class TorqueRegularization(Task):
     def __init__(
         self,
         layout: VariableLayout,
-        weight: ArrayLike = 1e-3,
-        priority: int = 1,
+        *,
+        weight: ArrayLike,
+        priority: int,
         name: str = "torque_regularization",
     ) -> None:
         self._tau = layout.slice("tau")
-        super().__init__(layout, block_size(layout, "tau"), weight, priority, name)
+        super().__init__(
+            layout, block_size(layout, "tau"), weight=weight, priority=priority, name=name
+        )
         self.reference = np.zeros(self.rows)
 
     def set_reference(self, torques: ArrayLike = 0.0) -> None:
-        """Reference torques :math:`\\tau^{ref}` (nj,) [N m], controller joint order."""
+        """Reference torques :math:`\\tau^{ref}` (nj,) [N m], controller joint order (no
+        arguments: zero)."""
         self.reference[:] = vector_parameter(torques, self.rows, f"{self.name}: torques")
+        self._mark_reference_set()
 
     def _fill(self, model: RobotModel) -> None:
         A = self.objective.A
@@ -67,13 +74,21 @@ class WrenchRegularization(Task):
             for every foot) or per row (6 n_feet,).
         priority: hierarchy level.
         name: label.
+
+    It is the task that sees a released contact's wrench: the formulation
+    (:class:`~wbc.distribution.formulation.InverseDynamicsFormulation`) zeroes that wrench's
+    columns in every other task, so this one holds it at its reference (zero).
     """
+
+    #: keeps its columns on a released contact's wrench (see :attr:`Task.sees_released_wrenches`)
+    sees_released_wrenches: ClassVar[bool] = True
 
     def __init__(
         self,
         layout: VariableLayout,
-        weight: ArrayLike = 1e-4,
-        priority: int = 1,
+        *,
+        weight: ArrayLike,
+        priority: int,
         name: str = "wrench_regularization",
     ) -> None:
         self.n_feet = count_feet(layout)
@@ -82,7 +97,7 @@ class WrenchRegularization(Task):
         self._columns = np.concatenate(
             [np.arange(layout.wrench(i).start, layout.wrench(i).stop) for i in range(self.n_feet)]
         )
-        super().__init__(layout, 6 * self.n_feet, weight, priority, name)
+        super().__init__(layout, 6 * self.n_feet, weight=weight, priority=priority, name=name)
         self.reference = np.zeros((self.n_feet, 6))
 
     def set_weight(self, weight: ArrayLike) -> None:
@@ -93,7 +108,8 @@ class WrenchRegularization(Task):
         super().set_weight(array)
 
     def set_reference(self, wrenches: ArrayLike = 0.0) -> None:
-        """Reference wrenches (n_feet, 6) (force [N], moment about the sole [N m], world)."""
+        """Reference wrenches (n_feet, 6) (force [N], moment about the sole [N m], world); no
+        arguments: zero."""
         array = np.asarray(wrenches, dtype=float)
         if array.ndim == 2:
             if array.shape != (self.n_feet, 6):
@@ -103,6 +119,7 @@ class WrenchRegularization(Task):
             array = array.reshape(-1)
         flat = vector_parameter(array, 6 * self.n_feet, f"{self.name}: wrenches")
         self.reference[:] = flat.reshape(self.n_feet, 6)
+        self._mark_reference_set()
 
     def _fill(self, model: RobotModel) -> None:
         self.objective.A[np.arange(self.rows), self._columns] = 1.0
@@ -122,17 +139,21 @@ class AccelerationRegularization(AccelerationTask):
     def __init__(
         self,
         layout: VariableLayout,
-        weight: ArrayLike = 1e-6,
-        priority: int = 1,
+        *,
+        weight: ArrayLike,
+        priority: int,
         name: str = "acceleration_regularization",
     ) -> None:
-        super().__init__(layout, block_size(layout, "dv"), weight, priority, name)
+        super().__init__(
+            layout, block_size(layout, "dv"), weight=weight, priority=priority, name=name
+        )
         self.jacobian[:] = np.eye(self.rows)
         self.reference = np.zeros(self.rows)
 
     def set_reference(self, accelerations: ArrayLike = 0.0) -> None:
-        """Reference joint accelerations :math:`\\dot v^{ref}` (nv,)."""
+        """Reference joint accelerations :math:`\\dot v^{ref}` (nv,) (no arguments: zero)."""
         self.reference[:] = vector_parameter(accelerations, self.rows, f"{self.name}: dv")
+        self._mark_reference_set()
 
     def _compute(self, model: RobotModel) -> None:
         self.desired[:] = self.reference

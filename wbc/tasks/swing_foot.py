@@ -6,7 +6,7 @@
        K_R \\log(R^d R^T) - K_\\omega \\omega \\end{bmatrix}
 
 with :math:`R^d` flat at the target yaw: the law of
-:func:`wbc.distribution.swing_control.foot_acceleration`, which computes :math:`a_i` here.
+:func:`wbc.tasks.foot_acceleration.foot_acceleration`, which computes :math:`a_i` here.
 Classical acceleration of the sole origin [m/s²] and angular acceleration [rad/s²], world axes.
 """
 
@@ -15,11 +15,11 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from wbc.distribution.swing_control import FootGains, foot_acceleration
 from wbc.exceptions import WbcError
 from wbc.model.robot_model import RobotModel
 from wbc.qp.layout import VariableLayout
 from wbc.tasks.base import AccelerationTask, vector_parameter
+from wbc.tasks.foot_acceleration import FootGains, foot_acceleration
 
 __all__ = ["SwingFootTask"]
 
@@ -31,44 +31,51 @@ class SwingFootTask(AccelerationTask):
         layout: decision-vector layout (uses ``dv``).
         foot: sole index (0 = left, 1 = right).
         weight: weight [-], scalar or per row (6,).
-        gains: PD gains (linear [1/s², 1/s], angular [1/s², 1/s]).
         priority: hierarchy level.
+        kp: position gain [1/s²], >= 0.
+        kd: linear velocity gain [1/s], >= 0.
+        kp_rot: orientation gain [1/s²], >= 0.
+        kd_rot: angular velocity gain [1/s], >= 0.
         name: label (default ``swing{foot}``).
 
     Raises:
-        WbcError: :meth:`update` before :meth:`set_target`.
+        ReferenceNotSet: :meth:`update` of the active task before :meth:`set_reference` (a
+            swing target has no neutral value).
     """
 
     def __init__(
         self,
         layout: VariableLayout,
         foot: int,
-        weight: ArrayLike = 1.0,
-        gains: FootGains | None = None,
-        priority: int = 1,
+        *,
+        weight: ArrayLike,
+        priority: int,
+        kp: float,
+        kd: float,
+        kp_rot: float,
+        kd_rot: float,
         name: str | None = None,
     ) -> None:
         if isinstance(foot, bool) or not isinstance(foot, int | np.integer) or foot < 0:
             raise WbcError(f"SwingFootTask: foot must be an index >= 0, got {foot!r}")
-        super().__init__(layout, 6, weight, priority, name or f"swing{foot}")
+        super().__init__(layout, 6, weight=weight, priority=priority, name=name or f"swing{foot}")
         self.foot = int(foot)
-        self.gains = FootGains()
-        self.set_gains(self.gains if gains is None else gains)
+        self.set_gains(kp=kp, kd=kd, kp_rot=kp_rot, kd_rot=kd_rot)
         self.position = np.zeros(3)
         self.velocity = np.zeros(3)
         self.acceleration = np.zeros(3)
         self.yaw = 0.0
-        self._has_target = False
 
-    def set_gains(self, gains: FootGains) -> None:
-        """Replace the PD gains."""
-        for key in ("kp", "kd", "kp_rot", "kd_rot"):
-            value = getattr(gains, key)
+    def set_gains(self, *, kp: float, kd: float, kp_rot: float, kd_rot: float) -> None:
+        """PD gains: linear kp [1/s²], kd [1/s], angular kp_rot [1/s²], kd_rot [1/s], >= 0."""
+        values = {"kp": kp, "kd": kd, "kp_rot": kp_rot, "kd_rot": kd_rot}
+        for key, value in values.items():
             if not np.isfinite(value) or value < 0.0:
                 raise WbcError(f"{self.name}: gain {key} must be finite and >= 0, got {value}")
-        self.gains = gains
+        #: the gains as :func:`~wbc.tasks.foot_acceleration.foot_acceleration` takes them
+        self.gains = FootGains(**{k: float(v) for k, v in values.items()})
 
-    def set_target(
+    def set_reference(
         self,
         position: ArrayLike,
         velocity: ArrayLike = 0.0,
@@ -87,11 +94,9 @@ class SwingFootTask(AccelerationTask):
         self.velocity[:] = vector_parameter(velocity, 3, f"{self.name}: velocity")
         self.acceleration[:] = vector_parameter(acceleration, 3, f"{self.name}: acceleration")
         self.yaw = float(vector_parameter(yaw, 1, f"{self.name}: yaw")[0])
-        self._has_target = True
+        self._mark_reference_set()
 
     def _compute(self, model: RobotModel) -> None:
-        if not self._has_target:
-            raise WbcError(f"{self.name}: call set_target(...) before update")
         if self.foot >= len(model.sole_frame_ids):
             raise WbcError(
                 f"{self.name}: foot {self.foot} out of range; the model has "

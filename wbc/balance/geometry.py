@@ -1,0 +1,279 @@
+"""Support geometry of a contact phase, built once per phase instead of once per tick.
+
+Everything the ICP layer and the α-split need that depends on the feet only — the support
+polygon (SP), the stability zone (SZ), each sole shrunk by the COP margin, the hull of the stance
+soles' inner polygons (where COPs are placed) and, in double support, the facets of the set of
+(COP, α₀) pairs eq. (1) can realise — is a :class:`SupportGeometry`. :class:`GeometryCache`
+rebuilds it only when the set of stance feet changes or a stance sole's corner moves by more than
+``tolerance`` [m] from where it was when the geometry was built; between rebuilds every query is
+a handful of vector operations on the cached polygons.
+
+The realisable-α set: with loads α₀, 1 − α₀ and COPs :math:`p_i \\in S_i`, eq. (1) reaches
+:math:`x = \\alpha_0 p_0 + (1 - \\alpha_0) p_1`; the pairs :math:`(x, \\alpha_0)` form the
+convex hull of :math:`S_0 \\times \\{1\\}` and :math:`S_1 \\times \\{0\\}`. Its facets
+:math:`n \\cdot (x, \\alpha_0) + b \\le 0` are stored, and :func:`alpha_interval` reads the
+interval of α₀ at a given x off them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+from wbc.balance.polygon import ConvexPolygon
+from wbc.balance.support import stability_zone, support_polygon
+
+__all__ = [
+    "GeometryCache",
+    "SupportGeometry",
+    "alpha_facets",
+    "alpha_interval",
+    "compute_support_geometry",
+    "inner_soles",
+]
+
+
+@dataclass(frozen=True)
+class SupportGeometry:
+    """The feet's geometry for one contact phase (world x, y [m]).
+
+    Attributes:
+        stance: which feet support the robot.
+        corners_xy: sole corners (n_feet, 4, 2) it was built from.
+        sp: support polygon; sz: stability zone (SP scaled by the SZ ratio about its centroid).
+        soles_inner: each sole polygon shrunk by the COP margin.
+        sp_inner: hull of the stance feet's ``soles_inner``.
+        alpha_facets: facets (m, 4) of the realisable (COP, α₀) set in double support, else None.
+    """
+
+    stance: tuple[bool, ...]
+    corners_xy: np.ndarray
+    sp: ConvexPolygon
+    sz: ConvexPolygon
+    soles_inner: tuple[ConvexPolygon, ...]
+    sp_inner: ConvexPolygon
+    alpha_facets: np.ndarray | None
+
+
+def alpha_facets(sole0: ConvexPolygon, sole1: ConvexPolygon) -> np.ndarray | None:
+    """Facets (m, 4) ``[n_x, n_y, n_α, b]`` of the hull of :math:`S_0 \\times \\{1\\}` and
+    :math:`S_1 \\times \\{0\\}` (see module docstring); None if the hull is flat."""
+    points = np.vstack(
+        [
+            np.hstack([sole0.vertices, np.ones((len(sole0.vertices), 1))]),
+            np.hstack([sole1.vertices, np.zeros((len(sole1.vertices), 1))]),
+        ]
+    )
+    try:
+        return np.asarray(ConvexHull(points).equations)
+    except QhullError:
+        return None
+
+
+def alpha_interval(facets: np.ndarray | None, target: np.ndarray) -> tuple[float, float] | None:
+    """Interval of α₀ for which eq. (1) can put the global COP at ``target`` (2,) [m].
+
+    Each facet gives :math:`n_\\alpha \\alpha_0 \\le -(b + n_x x + n_y y)`: an upper bound where
+    :math:`n_\\alpha > 0`, a lower one where it is < 0, and a condition on x alone otherwise.
+    Returns None when no α₀ in [0, 1] reaches ``target`` (outside the support polygon).
+    """
+    if facets is None:
+        return None
+    rhs = -(facets[:, 3] + facets[:, :2] @ np.asarray(target, float))
+    n_alpha = facets[:, 2]
+    flat = np.abs(n_alpha) < 1e-12
+    if np.any(rhs[flat] < -1e-9):
+        return None
+    up, down = n_alpha > 1e-12, n_alpha < -1e-12
+    hi = min(1.0, float(np.min(rhs[up] / n_alpha[up]))) if up.any() else 1.0
+    lo = max(0.0, float(np.max(rhs[down] / n_alpha[down]))) if down.any() else 0.0
+    if lo > hi + 1e-9:
+        return None
+    return lo, max(lo, hi)
+
+
+def compute_support_geometry(
+    corners_xy: Sequence[np.ndarray], stance: Sequence[bool], sz_ratio: float, cop_margin: float
+) -> SupportGeometry:
+    """A fresh :class:`SupportGeometry` (the reference the cache is checked against).
+
+    Args:
+        corners_xy: sole corners, one (4, 2) array per foot [m].
+        stance: which feet support the robot.
+        sz_ratio: linear SZ ratio (0, 1].
+        cop_margin: margin of the inner soles [m].
+    """
+    stance = tuple(bool(s) for s in stance)
+    sp = support_polygon(list(corners_xy), list(stance))
+    soles_inner = tuple(ConvexPolygon.hull(c).shrunk(cop_margin) for c in corners_xy)
+    stance_inner = [s.vertices for s, on in zip(soles_inner, stance, strict=True) if on]
+    facets = alpha_facets(*soles_inner) if all(stance) and len(stance) == 2 else None  # eq. (1)
+    return SupportGeometry(
+        stance=stance,
+        corners_xy=np.array(corners_xy, float),
+        sp=sp,
+        sz=stability_zone(sp, sz_ratio),
+        soles_inner=soles_inner,
+        sp_inner=ConvexPolygon.hull(np.vstack(stance_inner)),
+        alpha_facets=facets,
+    )
+
+
+def inner_soles(corners_xy: np.ndarray, margin: float) -> np.ndarray:
+    """Each convex sole polygon (n_feet, k, 2), CCW, shrunk by ``margin`` [m] on every side.
+
+    Vertex i of the inner polygon is where the offset lines of its two edges meet:
+
+    .. math:: v_i' = v_i + m \frac{n_{i-1} + n_i}{1 + n_{i-1} \\cdot n_i}
+
+    (inward unit normals :math:`n`), exact while no edge vanishes (margin below half the sole).
+    """
+    edges = np.roll(corners_xy, -1, axis=-2) - corners_xy
+    normals = np.stack([-edges[..., 1], edges[..., 0]], axis=-1)
+    normals /= np.linalg.norm(normals, axis=-1, keepdims=True)
+    previous = np.roll(normals, 1, axis=-2)
+    scale = margin / (1.0 + np.sum(previous * normals, axis=-1, keepdims=True))
+    return corners_xy + scale * (previous + normals)
+
+
+_HULL_SLACK = 1e-9  # [m] a kept hull may miss a point by this much (collinear sole edges)
+
+
+def _is_hull(vertices: np.ndarray, points: np.ndarray) -> bool:
+    """Whether the CCW polygon ``vertices`` is still convex and holds every one of ``points``,
+    both to within :data:`_HULL_SLACK` (nearly collinear corners, such as the front edges of
+    two aligned soles, would otherwise flip in and out of the hull on every tick)."""
+    edges = np.roll(vertices, -1, axis=0) - vertices
+    lengths = np.linalg.norm(edges, axis=1)
+    following = np.roll(edges, -1, axis=0)
+    turn = (edges[:, 0] * following[:, 1] - edges[:, 1] * following[:, 0]) / lengths
+    gaps = points[None, :, :] - vertices[:, None, :]
+    side = (edges[:, None, 0] * gaps[..., 1] - edges[:, None, 1] * gaps[..., 0]) / lengths[:, None]
+    return bool(turn.min() > -_HULL_SLACK and side.min() >= -_HULL_SLACK)
+
+
+def _hull_index(points: np.ndarray) -> np.ndarray | None:
+    """Indices of the CCW hull vertices of ``points`` (m, 2), or None for a degenerate hull."""
+    try:
+        return np.asarray(ConvexHull(points).vertices)
+    except QhullError:
+        return None
+
+
+class GeometryCache:
+    """The current :class:`SupportGeometry`: its structure built once per contact phase, its
+    coordinates refreshed from the feet with a handful of vector operations.
+
+    When the set of stance feet changes, everything is built from scratch
+    (:func:`compute_support_geometry`: convex hulls) and the combinatorial structure is kept:
+    which corners are the SP's and the inner SP's vertices, which triangles bound the realisable
+    (COP, α₀) set. On later ticks the polygons are those same vertices at the feet's current
+    corners and the inner soles come from :func:`inner_soles`; the structure is checked (still
+    convex, still holding every point) and rebuilt only when it no longer holds. Nothing is
+    recomputed while no stance corner has moved by more than ``tolerance`` [m] (0: refreshed
+    whenever a stance foot moved at all, so the geometry equals a fresh computation to
+    round-off and :data:`_HULL_SLACK`; > 0 trades that for fewer refreshes).
+
+    Args:
+        sz_ratio: linear SZ ratio (0, 1].
+        cop_margin: margin of the inner soles [m].
+        tolerance: largest move [m] of a stance corner that keeps the last geometry as it is.
+    """
+
+    def __init__(self, sz_ratio: float, cop_margin: float, tolerance: float) -> None:
+        self.sz_ratio, self.cop_margin, self.tolerance = sz_ratio, cop_margin, tolerance
+        self.current: SupportGeometry | None = None
+        self.rebuilds = 0  # full builds (hulls)
+        self.refreshes = 0  # coordinate refreshes on the kept structure
+        self._sp_index: np.ndarray | None = None
+        self._inner_index: np.ndarray | None = None
+        self._facet_index: np.ndarray | None = None
+
+    def reset(self) -> None:
+        """Forget the cached geometry."""
+        self.current = None
+
+    def get(self, corners_xy: Sequence[np.ndarray], stance: Sequence[bool]) -> SupportGeometry:
+        """The geometry for these feet (see the class docstring)."""
+        stance = tuple(bool(s) for s in stance)
+        corners = np.asarray(corners_xy, float)
+        current = self.current
+        if current is None or current.stance != stance:
+            return self._build(corners, stance)
+        on = np.array(stance)
+        moved = float(np.abs(corners[on] - current.corners_xy[on]).max())
+        if moved <= self.tolerance:
+            return current
+        refreshed = self._refresh(corners, stance)
+        return refreshed if refreshed is not None else self._build(corners, stance)
+
+    def _build(self, corners: np.ndarray, stance: tuple[bool, ...]) -> SupportGeometry:
+        geometry = compute_support_geometry(corners, stance, self.sz_ratio, self.cop_margin)
+        on = np.array(stance)
+        self._sp_index = _hull_index(corners[on].reshape(-1, 2))
+        self._inner_index = _hull_index(inner_soles(corners, self.cop_margin)[on].reshape(-1, 2))
+        self._facet_index = None
+        if geometry.alpha_facets is not None:
+            try:
+                self._facet_index = np.asarray(ConvexHull(_lifted(geometry.soles_inner)).simplices)
+            except QhullError:  # pragma: no cover - alpha_facets built the same hull
+                self._facet_index = None
+        self.current = geometry
+        self.rebuilds += 1
+        return geometry
+
+    def _refresh(self, corners: np.ndarray, stance: tuple[bool, ...]) -> SupportGeometry | None:
+        """The kept structure at the new corners, or None when it no longer holds."""
+        if self._sp_index is None or self._inner_index is None:
+            return None
+        on = np.array(stance)
+        points = corners[on].reshape(-1, 2)
+        sp_vertices = points[self._sp_index]
+        inner = inner_soles(corners, self.cop_margin)
+        inner_points = inner[on].reshape(-1, 2)
+        inner_vertices = inner_points[self._inner_index]
+        if not (_is_hull(sp_vertices, points) and _is_hull(inner_vertices, inner_points)):
+            return None
+        soles_inner = tuple(ConvexPolygon(v) for v in inner)
+        facets = None
+        if self._facet_index is not None:
+            facets = _facets(_lifted(soles_inner), self._facet_index)
+            if facets is None:
+                return None
+        sp = ConvexPolygon(sp_vertices)
+        self.current = SupportGeometry(
+            stance=stance,
+            corners_xy=corners,
+            sp=sp,
+            sz=stability_zone(sp, self.sz_ratio),
+            soles_inner=soles_inner,
+            sp_inner=ConvexPolygon(inner_vertices),
+            alpha_facets=facets,
+        )
+        self.refreshes += 1
+        return self.current
+
+
+def _lifted(soles: Sequence[ConvexPolygon]) -> np.ndarray:
+    """Sole 0's vertices at height 1 and sole 1's at 0 (the (x, α₀) points of eq. 1)."""
+    v0, v1 = soles[0].vertices, soles[1].vertices
+    return np.vstack(
+        [np.column_stack([v0, np.ones(len(v0))]), np.column_stack([v1, np.zeros(len(v1))])]
+    )
+
+
+def _facets(points: np.ndarray, simplices: np.ndarray) -> np.ndarray | None:
+    """Outward facet equations (m, 4) of the kept triangles at ``points``, or None when they no
+    longer bound every point (the hull's structure changed)."""
+    a, b, c = points[simplices[:, 0]], points[simplices[:, 1]], points[simplices[:, 2]]
+    normals = np.cross(b - a, c - a)
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    offsets = -np.einsum("ij,ij->i", normals, a)
+    inward = normals @ points.mean(axis=0) + offsets > 0.0
+    normals[inward], offsets[inward] = -normals[inward], -offsets[inward]
+    if float((points @ normals.T + offsets).max()) > 1e-9:
+        return None
+    return np.column_stack([normals, offsets])

@@ -1,0 +1,86 @@
+"""Parameters of the paper's ICP layer and of its step planner (one record each, used as is by
+:class:`wbc.balance.layer.BalanceLayer` and read from a scenario's ``controller.icp``)."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from wbc.config.fields import (
+    Bool,
+    Fraction,
+    NonNegativeFloat,
+    PositiveFloat,
+    Record,
+    number,
+)
+
+__all__ = ["BalanceParams", "StepLimits"]
+
+
+class StepLimits(Record):
+    """Reachable, collision-free step box in the support foot's ground frame [m].
+
+    Attributes:
+        max_forward, max_backward: forward offset of the swing sole in ``[-max_backward,
+            max_forward]`` [m].
+        min_width, max_width: lateral separation of the soles, on the swing foot's side [m].
+    """
+
+    max_forward: PositiveFloat = 0.45
+    max_backward: NonNegativeFloat = 0.25
+    min_width: PositiveFloat = 0.16
+    max_width: PositiveFloat = 0.40
+
+
+class BalanceParams(Record):
+    """Parameters of the ICP layer (the paper's values as defaults where it gives them).
+
+    Attributes:
+        k_icp: ICP gain :math:`K_{ICP}` of eq. (8) [1/s] (paper: 100).
+        t_s: minimal step time of eq. (7) [s] (paper: 1).
+        sz_ratio: SZ = SP scaled by this about its centroid (paper: 70 %).
+        alpha_law: ``beta_gamma`` (§4.2, the paper's) or ``geometric`` (eq. 16).
+        lam: λ < 0 of §4.2, convergence of α to 1 near the SP boundary.
+        alpha_blend: β band where α's two branches are blended (0: the paper's law exactly).
+        cop_margin: the desired COP is projected onto the SP shrunk by this margin [m], so that
+            no foot is asked to press on its very edge (where it starts to tip).
+        trunk_priority: when the trunk moment and the correction force together ask for a COP
+            outside the SP, keep the moment and reduce the force (True), or keep the force.
+        icp_priority_in_step: during a step, keep the correction force even with
+            ``trunk_priority`` (with the trunk first during the swing too, the ICP ran 11 cm
+            past the planned polygon centre and isolated 450 N / 600 N pushes ended in falls).
+        kz, dz: COM height PD of :math:`W_{dyn}` [1/s², 1/s].
+        leg_extension: κ of :mod:`wbc.balance.reach`: the held COM height is lowered where the
+            stance legs would extend beyond this fraction of their straight length once the
+            COM is over the ICP (exo12's standing knee bend of 0.7 rad is κ = 0.94).
+        max_lowering: the most the COM height may be lowered for the legs' reach [m].
+        k_rot, d_rot: trunk orientation PD of :math:`W_{dyn}` [N m/rad, N m s/rad].
+        g: gravity [m/s²].
+        geometry_tolerance: the support geometry (SP, SZ, inner soles, realisable α) is kept
+            as it is until a stance sole's corner moves more than this [m]
+            (:class:`wbc.balance.geometry.GeometryCache`; 0: refreshed whenever a stance foot
+            moved, equal to a fresh computation to round-off; 5e-5 already turned the
+            exo12 wbc_qp preset's 3-step recovery into a 2-step one).
+        step_limits: reachable step box.
+    """
+
+    k_icp: PositiveFloat = 100.0
+    t_s: PositiveFloat = 1.0
+    sz_ratio: Fraction = 0.7
+    alpha_law: Literal["beta_gamma", "geometric"] = "beta_gamma"
+    lam: number(lt=0) = -5.0
+    alpha_blend: NonNegativeFloat = 0.1
+    cop_margin: NonNegativeFloat = 0.01
+    trunk_priority: Bool = True
+    icp_priority_in_step: Bool = True
+    kz: NonNegativeFloat = 100.0
+    dz: NonNegativeFloat = 20.0
+    leg_extension: Fraction = 0.97
+    max_lowering: NonNegativeFloat = 0.12
+    k_rot: NonNegativeFloat = 800.0
+    d_rot: NonNegativeFloat = 80.0
+    g: PositiveFloat = 9.81
+    geometry_tolerance: NonNegativeFloat = 0.0
+    step_limits: StepLimits = Field(default_factory=StepLimits)

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import gc
 import os
 import sys
 import time
@@ -144,6 +145,10 @@ def main() -> None:
     else:
         sequence = drifting_sequence(round(args.seconds * 1000))
     reference = [solve_qp(p, "quadprog").x for p in sequence]
+    # Move the recording's objects (MuJoCo, Pinocchio, the run's arrays) out of the collector's
+    # reach: otherwise a full collection lands inside one timed call (40-60 ms, seen here).
+    gc.collect()
+    gc.freeze()
     p0 = sequence[0]
     print(
         f"{args.sequence} sequence: {len(sequence)} QPs, n={p0.n}, {p0.n_eq} equality and "

@@ -31,14 +31,15 @@ from wbc.exceptions import InfeasibleProblem, SolverError
 from wbc.qp.backends import PERSISTENT_SOLVERS, QpBackend, make_backend
 from wbc.qp.problem import QpAssembler, QpProblem
 from wbc.qp.records import Equality, Inequality, Objective
-from wbc.qp.solve import solve_qp
+from wbc.qp.solve import Solution, solve_qp
 
 SOLVERS = [s for s in ("daqp", "proxqp", "osqp", "quadprog") if s in qpsolvers.available_solvers]
 PERSISTENT = [s for s in SOLVERS if s in PERSISTENT_SOLVERS]
 #: Settings for the 1e-6 comparison (ProxQP's default eps_abs 1e-10 bounds x only to ~1e-5).
 ACCURATE: dict[str, dict[str, float]] = {"proxqp": {"eps_abs": 1e-12}}
 AGREE = 1e-6
-#: Largest share of ticks where OSQP's polishing may fail (or its cold start not converge).
+#: Largest share of ticks where an OSQP answer (warm, cold or solve_qp) may be rough: its
+#: polishing failed, or a cold start did not converge within max_iter.
 OSQP_ROUGH_SHARE = 0.05
 
 
@@ -79,9 +80,9 @@ def certified_reference(p: QpProblem) -> np.ndarray:
     return x
 
 
-def _rough(solver: str, *solutions: object) -> bool:
-    """An OSQP answer whose polishing failed (accurate to ADMM's tolerance only)."""
-    return solver == "osqp" and any("polish failed" in s.status for s in solutions)  # type: ignore[attr-defined]
+def _rough(solution: Solution) -> bool:
+    """Not found, or an OSQP answer whose polishing failed (accurate to ADMM's tolerance only)."""
+    return not solution.found or "polish failed" in solution.status
 
 
 @pytest.mark.filterwarnings("ignore::UserWarning")
@@ -105,14 +106,16 @@ def test_warm_start_agrees_with_cold_solves_and_the_reference(
         assert warm.primal_residual <= 1e-6
         if solver in PERSISTENT_SOLVERS:
             assert warm.dual_residual is not None
-        if _rough(solver, warm, cold, old) or not (cold.found and old.found):
-            rough += 1
+        rough += _rough(warm) or _rough(cold) or _rough(old)
+        if _rough(warm):  # x is accurate along the well-weighted directions only
             objective_ref = p.objective(x_ref)
             assert abs(warm.objective - objective_ref) <= 1e-6 * max(1.0, abs(objective_ref)), k
             continue
-        worst_cold = max(worst_cold, float(np.abs(warm.x - cold.x).max()))
-        worst_old = max(worst_old, float(np.abs(warm.x - old.x).max()))
         worst_ref = max(worst_ref, float(np.abs(warm.x - x_ref).max()))
+        if not _rough(cold):
+            worst_cold = max(worst_cold, float(np.abs(warm.x - cold.x).max()))
+        if not _rough(old):
+            worst_old = max(worst_old, float(np.abs(warm.x - old.x).max()))
     print(
         f"{solver}: |warm - cold| {worst_cold:.1e}, |warm - solve_qp| {worst_old:.1e}, "
         f"|warm - reference| {worst_ref:.1e}, rough ticks {rough}/{len(sequence)}"
@@ -319,6 +322,26 @@ def test_assembler_workflow_of_the_module_docstring() -> None:
             sol = backend.solve(p)
             assert sol.found and sol.solver == solver
             np.testing.assert_allclose(sol.x, x_ref, rtol=0, atol=AGREE)
+
+
+@pytest.mark.parametrize(("n_eq", "n_ineq"), [(0, 0), (1, 0), (0, 1)])
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_problems_without_equality_or_inequality_rows(solver: str, n_eq: int, n_ineq: int) -> None:
+    p = QpProblem.zeros(3, n_eq, n_ineq)
+    p.H[:] = np.eye(3)
+    p.g[:] = [-1.0, -2.0, -3.0]
+    p.ub[:] = 1.5
+    if n_eq:
+        p.A[:] = [[1.0, 1.0, 0.0]]
+        p.b[:] = 0.5
+    if n_ineq:
+        p.C[:] = [[0.0, 0.0, 1.0]]
+        p.u[:] = 1.0
+    backend = make_backend(solver, p)
+    for _ in range(2):
+        sol = backend.solve(p)
+        assert sol.found
+        np.testing.assert_allclose(sol.x, certified_reference(p), rtol=0, atol=AGREE)
 
 
 def test_misuse_is_reported() -> None:

@@ -95,6 +95,8 @@ def test_warm_start_is_accepted(solver: str, rng: np.random.Generator) -> None:
     asm, x_star = _known_qp(rng)
     sol = solve_qp(asm.assemble(), solver, initvals=x_star + 1e-3)
     np.testing.assert_allclose(sol.x, x_star, atol=TOL.get(solver, PRECISE))
+    assert sol.warm_started == (solver != "quadprog")  # qpsolvers gives quadprog no initvals
+    assert not solve_qp(asm.assemble(), solver).warm_started
 
 
 def test_unknown_solver_lists_the_installed_ones() -> None:

@@ -127,16 +127,29 @@ def inner_soles(corners_xy: np.ndarray, margin: float) -> np.ndarray:
 
     Vertex i of the inner polygon is where the offset lines of its two edges meet:
 
-    .. math:: v_i' = v_i + m \frac{n_{i-1} + n_i}{1 + n_{i-1} \\cdot n_i}
+    .. math:: v_i' = v_i + m \\frac{n_{i-1} + n_i}{1 + n_{i-1} \\cdot n_i}
 
     (inward unit normals :math:`n`), exact while no edge vanishes (margin below half the sole).
     """
-    edges = np.roll(corners_xy, -1, axis=-2) - corners_xy
-    normals = np.stack([-edges[..., 1], edges[..., 0]], axis=-1)
-    normals /= np.linalg.norm(normals, axis=-1, keepdims=True)
-    previous = np.roll(normals, 1, axis=-2)
+    following, preceding = _shifts(corners_xy.shape[-2])
+    edges = corners_xy[..., following, :] - corners_xy
+    normals = edges[..., ::-1] * _ROT90  # (-e_y, e_x): the inward normal of a CCW edge
+    normals /= np.sqrt(np.sum(normals * normals, axis=-1, keepdims=True))
+    previous = normals[..., preceding, :]
     scale = margin / (1.0 + np.sum(previous * normals, axis=-1, keepdims=True))
     return corners_xy + scale * (previous + normals)
+
+
+_ROT90 = np.array([-1.0, 1.0])
+_SHIFT_CACHE: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+
+def _shifts(k: int) -> tuple[np.ndarray, np.ndarray]:
+    """Index arrays of the next and the previous vertex of a k-gon."""
+    if k not in _SHIFT_CACHE:
+        index = np.arange(k)
+        _SHIFT_CACHE[k] = ((index + 1) % k, (index - 1) % k)
+    return _SHIFT_CACHE[k]
 
 
 _HULL_SLACK = 1e-9  # [m] a kept hull may miss a point by this much (collinear sole edges)
@@ -146,13 +159,14 @@ def _is_hull(vertices: np.ndarray, points: np.ndarray) -> bool:
     """Whether the CCW polygon ``vertices`` is still convex and holds every one of ``points``,
     both to within :data:`_HULL_SLACK` (nearly collinear corners, such as the front edges of
     two aligned soles, would otherwise flip in and out of the hull on every tick)."""
-    edges = np.roll(vertices, -1, axis=0) - vertices
-    lengths = np.linalg.norm(edges, axis=1)
-    following = np.roll(edges, -1, axis=0)
-    turn = (edges[:, 0] * following[:, 1] - edges[:, 1] * following[:, 0]) / lengths
+    following = _shifts(len(vertices))[0]
+    edges = vertices[following] - vertices
+    lengths = np.sqrt(np.sum(edges * edges, axis=1))
+    turn = edges[:, 0] * edges[following, 1] - edges[:, 1] * edges[following, 0]
     gaps = points[None, :, :] - vertices[:, None, :]
-    side = (edges[:, None, 0] * gaps[..., 1] - edges[:, None, 1] * gaps[..., 0]) / lengths[:, None]
-    return bool(turn.min() > -_HULL_SLACK and side.min() >= -_HULL_SLACK)
+    side = edges[:, None, 0] * gaps[..., 1] - edges[:, None, 1] * gaps[..., 0]
+    slack = -_HULL_SLACK * lengths
+    return bool(np.all(turn > slack) and np.all(side >= slack[:, None]))
 
 
 def _hull_index(points: np.ndarray) -> np.ndarray | None:
@@ -269,11 +283,16 @@ def _facets(points: np.ndarray, simplices: np.ndarray) -> np.ndarray | None:
     """Outward facet equations (m, 4) of the kept triangles at ``points``, or None when they no
     longer bound every point (the hull's structure changed)."""
     a, b, c = points[simplices[:, 0]], points[simplices[:, 1]], points[simplices[:, 2]]
-    normals = np.cross(b - a, c - a)
-    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-    offsets = -np.einsum("ij,ij->i", normals, a)
-    inward = normals @ points.mean(axis=0) + offsets > 0.0
-    normals[inward], offsets[inward] = -normals[inward], -offsets[inward]
-    if float((points @ normals.T + offsets).max()) > 1e-9:
+    u, w = b - a, c - a
+    normals = u[:, _YZX] * w[:, _ZXY] - u[:, _ZXY] * w[:, _YZX]  # u × w
+    normals /= np.sqrt(np.sum(normals * normals, axis=1, keepdims=True))
+    offsets = -np.sum(normals * a, axis=1)
+    flip = np.where(normals @ points.mean(axis=0) + offsets > 0.0, -1.0, 1.0)  # outward
+    facets = np.column_stack([normals, offsets]) * flip[:, None]
+    if float((points @ facets[:, :3].T + facets[:, 3]).max()) > 1e-9:
         return None
-    return np.column_stack([normals, offsets])
+    return facets
+
+
+_YZX = np.array([1, 2, 0])
+_ZXY = np.array([2, 0, 1])

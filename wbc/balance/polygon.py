@@ -107,7 +107,7 @@ class ConvexPolygon:
 
     # --- queries -------------------------------------------------------------------------------
     @cached_property
-    def _halfplanes(self) -> tuple[np.ndarray, np.ndarray]:
+    def halfplanes(self) -> tuple[np.ndarray, np.ndarray]:
         """Inward unit edge normals N (n, 2) and offsets c (n,): the distance of p to edge i's
         line is :math:`N_i p - c_i`, positive inside (proper polygons only; built once)."""
         v = self.vertices
@@ -124,7 +124,7 @@ class ConvexPolygon:
         return a, ab, 1.0 / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
 
     def _line_distances(self, p: np.ndarray) -> np.ndarray:
-        normals, offsets = self._halfplanes
+        normals, offsets = self.halfplanes
         return normals @ p - offsets
 
     def contains(self, p: np.ndarray, tolerance: float = 1e-9) -> bool:

@@ -53,16 +53,20 @@ def foot_wrenches_from_com_wrench(
     """Per-foot contact wrenches (n, 6) about the sole origins (see module docstring)."""
     target = cop_of_wrench(w_act, com)
     cops = allocate_cops(alpha, target, soles)
-    out = np.zeros((len(alpha), 6))
-    yaw_total = w_act[5]
-    for i, a in enumerate(alpha):
-        f = a * w_act[:3]
-        out[i, :3] = f
-        cop = np.array([cops[i][0], cops[i][1], 0.0])
-        out[i, 3:] = np.cross(cop - sole_positions[i], f)
-        yaw_total -= float(np.cross(cop - com, f)[2])
-    for i, a in enumerate(alpha):
-        out[i, 5] += a * yaw_total
+    n = len(alpha)
+    out = np.zeros((n, 6))
+    forces = np.outer(alpha, w_act[:3])  # f_i = α_i F_act
+    out[:, :3] = forces
+    cop = np.zeros((n, 3))
+    cop[:, :2] = cops
+    r = cop - sole_positions  # (p_i - o_i) × f_i, written out (n, 3)
+    fx, fy, fz = forces[:, 0], forces[:, 1], forces[:, 2]
+    out[:, 3] = r[:, 1] * fz - r[:, 2] * fy
+    out[:, 4] = r[:, 2] * fx - r[:, 0] * fz
+    out[:, 5] = r[:, 0] * fy - r[:, 1] * fx
+    rc = cop - com  # the yaw moment the COPs' forces already give about the COM
+    yaw_total = w_act[5] - float(np.sum(rc[:, 0] * fy - rc[:, 1] * fx))
+    out[:, 5] += np.asarray(alpha) * yaw_total
     return out
 
 

@@ -18,11 +18,14 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+import quadprog
 
 from wbc.balance.geometry import alpha_facets, alpha_interval
 from wbc.balance.polygon import ConvexPolygon
 
 __all__ = ["allocate_cops", "cop_of_wrench", "realizable_alpha_range"]
+
+_I2 = np.eye(2)
 
 
 def cop_of_wrench(wrench_com: np.ndarray, com: np.ndarray) -> np.ndarray:
@@ -30,14 +33,6 @@ def cop_of_wrench(wrench_com: np.ndarray, com: np.ndarray) -> np.ndarray:
     f, m = wrench_com[:3], wrench_com[3:]
     fz = max(float(f[2]), 1e-9)
     return np.array([com[0] - (com[2] * f[0] + m[1]) / fz, com[1] + (m[0] - com[2] * f[1]) / fz])
-
-
-def _halfplanes(polygon: ConvexPolygon) -> tuple[np.ndarray, np.ndarray]:
-    """(G, h) with :math:`G x \\le h` exactly inside a CCW convex polygon."""
-    v = polygon.vertices
-    e = np.concatenate([v[1:], v[:1]]) - v
-    inward = np.column_stack([-e[:, 1], e[:, 0]])
-    return -inward, -np.einsum("ij,ij->i", inward, v)
 
 
 def allocate_cops(
@@ -48,37 +43,37 @@ def allocate_cops(
 ) -> np.ndarray:
     """Per-foot COPs (n, 2) [m] realising ``target`` as closely as the soles allow.
 
-    Solved as one small QP (quadprog through qpsolvers) in the stacked foot COPs,
+    Solved as one small QP (quadprog, called directly) in the stacked foot COPs,
 
     .. math:: \\min \\Big\\lVert \\sum_i \\alpha_i p_i - p^d \\Big\\rVert^2
               + \\epsilon \\sum_i \\lVert p_i - \\Pi_{S_i}(p^d) \\rVert^2
-              \\quad \\text{s.t. } p_i \\in S_i
+              \\quad \\text{s.t. } N_i p_i \\ge c_i
 
-    whose small ε term picks, among the equally good allocations, the one with each COP nearest
-    the target. A sole that carries no load keeps its COP at :math:`\\Pi_{S_i}(p^d)`.
+    (:math:`N_i, c_i`: the inward unit edge normals and offsets of sole i), whose small ε term
+    picks, among the equally good allocations, the one with each COP nearest the target. A sole
+    that carries no load keeps its COP at :math:`\\Pi_{S_i}(p^d)`.
     """
-    import qpsolvers
-
     target = np.asarray(target, float)
     nearest = np.array([sole.project(target) for sole in soles])
     loaded = [i for i, a in enumerate(alpha) if a > 1e-9 and not soles[i].is_degenerate]
     if not loaded:
         return nearest
     k = len(loaded)
-    A = np.hstack([alpha[i] * np.eye(2) for i in loaded])  # (2, 2k)
-    P = A.T @ A + regularization * np.eye(2 * k)
-    q = -A.T @ target - regularization * nearest[loaded].reshape(-1)
-    blocks = [_halfplanes(soles[i]) for i in loaded]
-    G = np.zeros((sum(len(g) for g, _ in blocks), 2 * k))
+    shares = np.asarray(alpha, float)[loaded]
+    P = np.kron(np.outer(shares, shares), _I2) + regularization * np.eye(2 * k)
+    a = np.kron(shares, target) + regularization * nearest[loaded].reshape(-1)
+    planes = [soles[i].halfplanes for i in loaded]
+    C = np.zeros((sum(len(c) for _, c in planes), 2 * k))
     row = 0
-    for j, (g, _) in enumerate(blocks):
-        G[row : row + len(g), 2 * j : 2 * j + 2] = g
-        row += len(g)
-    h = np.concatenate([hh for _, hh in blocks])
-    x = qpsolvers.solve_qp(P, q, G, h, solver="quadprog")
+    for j, (normals, _) in enumerate(planes):
+        C[row : row + len(normals), 2 * j : 2 * j + 2] = normals
+        row += len(normals)
+    b = np.concatenate([c for _, c in planes])
+    try:
+        x = quadprog.solve_qp(P, a, C.T, b)[0]
+    except ValueError:  # pragma: no cover - the feasible set is never empty
+        return nearest
     cops = nearest.copy()
-    if x is None:  # pragma: no cover - the feasible set is never empty
-        return cops
     for j, i in enumerate(loaded):
         cops[i] = soles[i].project(x[2 * j : 2 * j + 2])  # exact inside (round-off only)
     return cops

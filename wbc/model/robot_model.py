@@ -107,6 +107,15 @@ class RobotModel:
         self.vcom = np.zeros(3)
         self.J_com = np.zeros((3, self.nv))
         self.sole_placements_world: list[pin.SE3] = []
+        # computeAllTerms gives the whole, bitwise symmetric M in Pinocchio 4 (checked here at a
+        # random state); otherwise the lower triangle is copied from the upper one each tick.
+        rng = np.random.default_rng(0)
+        q_test = pin.randomConfiguration(
+            self.model, -np.ones(self.model.nq), np.ones(self.model.nq)
+        )
+        pin.computeAllTerms(self.model, self.data, q_test, rng.normal(size=self.nv))
+        symmetric = np.array_equal(self.data.M, self.data.M.T)
+        self._lower = None if symmetric else np.tril_indices(self.nv, -1)
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Recompute every cached quantity at (q, v) in one Pinocchio pass."""
@@ -116,7 +125,8 @@ class RobotModel:
         pin.computeAllTerms(model, data, q, v)
         pin.updateFramePlacements(model, data)
         self.M[:] = data.M
-        self.M[:] = np.triu(self.M) + np.triu(self.M, 1).T
+        if self._lower is not None:  # a Pinocchio that fills the upper triangle only
+            self.M[self._lower] = self.M.T[self._lower]
         self.h[:] = data.nle
         self.com[:] = data.com[0]
         self.vcom[:] = data.vcom[0]

@@ -59,7 +59,8 @@ solver        ``max_iter``                             ``time_limit`` [s]
 ``proxqp``    yes: ProxQP's outer (proximal)           **no**: ProxQP 0.8 has no time limit;
               iterations; each runs at most            bound it with ``max_iter`` (and the
               ``max_iter_in`` (1500) inner steps       ``max_iter_in`` setting)
-``osqp``      yes: ADMM iterations                     yes: OSQP's ``time_limit`` (solve phase)
+``osqp``      yes: ADMM iterations                     yes: OSQP's ``time_limit``, checked
+                                                       during the iterations
 ``daqp``      yes: DAQP's ``iter_limit`` (active-set   yes: DAQP's ``time_limit``, checked
               changes)                                 every 32 iterations (measured), so a
                                                        call overshoots by up to 32 of them
@@ -576,9 +577,10 @@ class OsqpBackend(QpBackend):
                 q=p.g, l=l, u=u, Px=H_flat.take(self._P_take), Ax=K_flat.take(self._K_take)
             )
         solver = self._solver
-        if warm and self._last is not None:
-            last = self._last
-            solver.warm_start(x=last.x, y=np.concatenate([last.y, last.z, last.z_box]))
+        last = self._last
+        if warm and last is not None and last.y is not None:
+            y_stacked = (last.y, last.z, last.z_box)
+            solver.warm_start(x=last.x, y=np.concatenate(y_stacked))
         elif not self._fresh:
             solver.update_settings(rho=self._rho)  # forget the adapted step size too
             solver.warm_start(x=np.zeros(n), y=np.zeros(K.shape[0]))

@@ -26,9 +26,11 @@ import pytest
 
 from wbc.balance.cases import BalanceCase
 from wbc.balance.contact_plan import Phase
+from wbc.balance.geometry import SupportGeometry, compute_support_geometry
 from wbc.balance.polygon import ConvexPolygon
 from wbc.balance.support import sole_corners
 from wbc.config.scenario import load_scenario
+from wbc.control.balance_controller import BalanceController
 from wbc.sim.controllers import BalanceRun
 from wbc.sim.runner import prepare_run
 
@@ -50,6 +52,8 @@ class Trace:
     right_sole: list[np.ndarray] = field(default_factory=list)
     plans: list = field(default_factory=list)
     touchdowns: list[np.ndarray] = field(default_factory=list)
+    geometry_error: list[float] = field(default_factory=list)  # cached vs fresh, per tick [m]
+    geometry_builds: int = 0
     fallen: bool = False
     steps: int = 0
 
@@ -90,16 +94,53 @@ def trace() -> Trace:
         out.right_sole.append(plant.data.site_xpos[sites[1]].copy())
         if c.touchdown:
             out.touchdowns.append(plant.data.site_xpos[sites[1]][:2].copy())
+        out.geometry_error.append(_geometry_error(b.geometry, b.feet_corners, controller))
         if state.fallen:
             out.fallen = True
             break
     out.steps = controller.stepping.steps_taken
+    out.geometry_builds = controller.layer.geometry.rebuilds
     return out
+
+
+def _hausdorff(a: ConvexPolygon, b: ConvexPolygon) -> float:
+    """Hausdorff distance of two convex polygons (attained at a vertex of one of them) [m]."""
+    a_to_b = max(max(0.0, -b.signed_distance(v)) for v in a.vertices)
+    return max(a_to_b, max(max(0.0, -a.signed_distance(v)) for v in b.vertices))
+
+
+def _geometry_error(
+    cached: SupportGeometry | None, corners: tuple[np.ndarray, ...], controller: BalanceController
+) -> float:
+    """Largest distance between the layer's per-phase geometry and a fresh computation [m]."""
+    assert cached is not None
+    params = controller.layer.params
+    fresh = compute_support_geometry(corners, cached.stance, params.sz_ratio, params.cop_margin)
+    pairs = [(cached.sp, fresh.sp), (cached.sz, fresh.sz), (cached.sp_inner, fresh.sp_inner)]
+    pairs += list(zip(cached.soles_inner, fresh.soles_inner, strict=True))
+    error = max(_hausdorff(a, b) for a, b in pairs)
+    if fresh.alpha_facets is not None:  # the same (COP, α0) set: each holds the other's points
+        assert cached.alpha_facets is not None
+        for facets, soles in ((cached.alpha_facets, fresh), (fresh.alpha_facets, cached)):
+            for alpha0, sole in zip((1.0, 0.0), soles.soles_inner, strict=True):
+                lifted = np.column_stack([sole.vertices, np.full(len(sole.vertices), alpha0)])
+                error = max(error, float((lifted @ facets[:, :3].T + facets[:, 3]).max()))
+    return error
 
 
 def _window(trace: Trace, t0: float, t1: float) -> np.ndarray:
     t = np.asarray(trace.t)
     return np.where((t >= t0) & (t < t1))[0]
+
+
+def test_per_phase_geometry_equals_a_fresh_computation_at_every_tick(trace: Trace) -> None:
+    """The layer's support geometry, built per contact phase and refreshed on its kept
+    structure, equals a from-scratch computation (hulls) at every tick of the pushed run."""
+    ticks = len(trace.geometry_error)
+    error = max(trace.geometry_error)
+    print(f"geometry: {trace.geometry_builds} builds in {ticks} ticks, max error {error:.1e} m")
+    assert max(trace.geometry_error) < 1e-8
+    assert trace.geometry_builds < 0.01 * ticks  # hulls only at contact changes (and rarely)
 
 
 def test_alpha_at_rest_near_the_papers(trace: Trace) -> None:

@@ -223,3 +223,38 @@ def test_bad_command_line_exits_2() -> None:
     proc = _wbc("run")
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
+
+
+INFEASIBLE_WBC_QP = """\
+robot: exo12
+duration: 0.3
+stance: {width: 0.22, settle_time: 0.02}
+controller:
+  type: balance
+  strategy: wbc_qp
+  solver: daqp
+  constraints:
+    torque_limits: {scale: 0.01}                              # 1 % of the motors' limits
+    joint_acceleration_limits: {enabled: true, max: 1.0}      # and no falling allowed: infeasible
+  failure: {hold_ticks: 20, safe_mode_ticks: 40}
+"""
+
+
+def test_run_stopped_by_the_failure_policy_exits_cleanly(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """An infeasible wbc_qp: 40 ticks of safe mode, then the policy's status line, exit 0."""
+    path = _write(tmp_path, INFEASIBLE_WBC_QP)
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 0
+    captured = capsys.readouterr()
+    assert "Traceback" not in captured.err and "error" not in captured.err
+    lines = captured.out.splitlines()
+    outcome = next(line for line in lines if line.startswith("outcome"))
+    assert outcome.startswith("outcome       stopped by the failure policy at t = 0.040 s: wbc_qp ")
+    assert "not solved by daqp" in outcome
+    assert "likely at fault: controller.constraints.torque_limits.scale" in outcome
+    assert "fallback      accept 0, retry 0, hold 0, safe 40, stop 1 (ticks)" in lines
+    log = pd.read_csv(out / "log.csv")
+    assert log["fallback"].tolist() == ["safe"] * 40 + ["stop"]
+    assert any(line.startswith("figure") for line in lines)  # Fig. 7 is drawn from that log

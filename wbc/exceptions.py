@@ -6,8 +6,13 @@ above all) can catch one root class and print a one-line message instead of a tr
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from functools import partial
+from typing import Any
+
 __all__ = [
     "ConfigError",
+    "ControllerStopped",
     "InfeasibleProblem",
     "ModelError",
     "ReferenceNotSet",
@@ -51,3 +56,56 @@ class SolverError(WbcError):
 
 class SimulationDiverged(WbcError):
     """MuJoCo reported a divergence (NaN/Inf or a bad state) and would silently reset."""
+
+
+class ControllerStopped(WbcError):
+    """The balance controller's failure policy gave up: no valid torques for too long.
+
+    Raised by :meth:`wbc.control.balance_controller.BalanceController.compute` when the
+    strategy kept failing (or the measured state stayed non-finite) through the retries, the
+    held ticks and the safe mode that ``controller.failure`` allows. The message reads
+    ``stopped by the failure policy at t = 1.234 s: <reason>``.
+
+    Attributes:
+        reason: what failed, for how long, and the key likely at fault (the message's tail).
+        tick: control ticks since the controller's reset, this one included [-].
+        t: time of the measurement of the stopping tick [s].
+        phase: stepping phase of the last tick the stepping logic ran (``double_support``,
+            ...), or None.
+        level: priority level that failed (strict hierarchy), or None when not known.
+        status: the last failure: solver status or exception text.
+        key: the YAML key likely at fault (``controller.constraints.torque_limits.scale``), or
+            None when no configuration key is suspected (a non-finite measurement).
+        counts: ticks per outcome since the reset (``accept``, ``retry``, ``hold``, ``safe``,
+            ``stop``), this one included.
+    """
+
+    def __init__(
+        self,
+        reason: str,
+        *,
+        tick: int,
+        t: float,
+        phase: str | None = None,
+        level: int | None = None,
+        status: str = "",
+        key: str | None = None,
+        counts: Mapping[str, int] | None = None,
+    ) -> None:
+        super().__init__(f"stopped by the failure policy at t = {t:.3f} s: {reason}")
+        self.reason = reason
+        self.tick = tick
+        self.t = t
+        self.phase = phase
+        self.level = level
+        self.status = status
+        self.key = key
+        self.counts = dict(counts or {})
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Picklable (a run in another process): the keyword arguments travel too."""
+        names = ("tick", "t", "phase", "level", "status", "key", "counts")
+        return (
+            partial(type(self), **{name: getattr(self, name) for name in names}),
+            (self.reason,),
+        )

@@ -153,7 +153,13 @@ RECORDS = {"alpha_split": AlphaSplitConfig, "wrench_qp": WrenchQpConfig, "wbc_qp
 def test_alpha_split_default_takes_no_qp_keys() -> None:
     config = AlphaSplitConfig()
     assert config.strategy == "alpha_split"
-    assert set(AlphaSplitConfig.model_fields) == {"type", "strategy", "icp", "stepping"}
+    assert set(AlphaSplitConfig.model_fields) == {
+        "type",
+        "strategy",
+        "icp",
+        "stepping",
+        "failure",
+    }
 
 
 def test_wbc_qp_defaults() -> None:

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
@@ -46,7 +47,8 @@ class SupportGeometry:
         sp: support polygon; sz: stability zone (SP scaled by the SZ ratio about its centroid).
         soles_inner: each sole polygon shrunk by the COP margin.
         sp_inner: hull of the stance feet's ``soles_inner``.
-        alpha_facets: facets (m, 4) of the realisable (COP, α₀) set in double support, else None.
+        facet_index: triangles (m, 3) of the realisable (COP, α₀) set's hull, kept from the
+            phase's build, or None to build the hull when :attr:`alpha_facets` is first read.
     """
 
     stance: tuple[bool, ...]
@@ -55,7 +57,20 @@ class SupportGeometry:
     sz: ConvexPolygon
     soles_inner: tuple[ConvexPolygon, ...]
     sp_inner: ConvexPolygon
-    alpha_facets: np.ndarray | None
+    facet_index: np.ndarray | None = None
+
+    @cached_property
+    def alpha_facets(self) -> np.ndarray | None:
+        """Facets (m, 4) of the realisable (COP, α₀) set in double support (eq. 1), else None;
+        computed on first use (only ``alpha_split`` reads them), from the kept triangles when
+        they still bound the set, else from a fresh hull."""
+        if len(self.stance) != 2 or not all(self.stance):
+            return None
+        if self.facet_index is not None:
+            facets = _facets(_lifted(self.soles_inner), self.facet_index)
+            if facets is not None:
+                return facets
+        return alpha_facets(*self.soles_inner)
 
 
 def alpha_facets(sole0: ConvexPolygon, sole1: ConvexPolygon) -> np.ndarray | None:
@@ -110,7 +125,6 @@ def compute_support_geometry(
     sp = support_polygon(list(corners_xy), list(stance))
     soles_inner = tuple(ConvexPolygon.hull(c).shrunk(cop_margin) for c in corners_xy)
     stance_inner = [s.vertices for s, on in zip(soles_inner, stance, strict=True) if on]
-    facets = alpha_facets(*soles_inner) if all(stance) and len(stance) == 2 else None  # eq. (1)
     return SupportGeometry(
         stance=stance,
         corners_xy=np.array(corners_xy, float),
@@ -118,12 +132,17 @@ def compute_support_geometry(
         sz=stability_zone(sp, sz_ratio),
         soles_inner=soles_inner,
         sp_inner=ConvexPolygon.hull(np.vstack(stance_inner)),
-        alpha_facets=facets,
     )
 
 
 def inner_soles(corners_xy: np.ndarray, margin: float) -> np.ndarray:
-    """Each convex sole polygon (n_feet, k, 2), CCW, shrunk by ``margin`` [m] on every side.
+    """Each convex sole polygon shrunk by ``margin`` (see :func:`inner_soles_and_normals`)."""
+    return inner_soles_and_normals(corners_xy, margin)[0]
+
+
+def inner_soles_and_normals(corners_xy: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
+    """Each convex sole polygon (n_feet, k, 2), CCW, shrunk by ``margin`` [m] on every side, and
+    its inward unit edge normals (n_feet, k, 2) (the inner edges keep the outer directions).
 
     Vertex i of the inner polygon is where the offset lines of its two edges meet:
 
@@ -137,7 +156,7 @@ def inner_soles(corners_xy: np.ndarray, margin: float) -> np.ndarray:
     normals /= np.sqrt(np.sum(normals * normals, axis=-1, keepdims=True))
     previous = normals[..., preceding, :]
     scale = margin / (1.0 + np.sum(previous * normals, axis=-1, keepdims=True))
-    return corners_xy + scale * (previous + normals)
+    return corners_xy + scale * (previous + normals), normals
 
 
 _ROT90 = np.array([-1.0, 1.0])
@@ -230,10 +249,10 @@ class GeometryCache:
         self._sp_index = _hull_index(corners[on].reshape(-1, 2))
         self._inner_index = _hull_index(inner_soles(corners, self.cop_margin)[on].reshape(-1, 2))
         self._facet_index = None
-        if geometry.alpha_facets is not None:
+        if len(stance) == 2 and all(stance):
             try:
                 self._facet_index = np.asarray(ConvexHull(_lifted(geometry.soles_inner)).simplices)
-            except QhullError:  # pragma: no cover - alpha_facets built the same hull
+            except QhullError:
                 self._facet_index = None
         self.current = geometry
         self.rebuilds += 1
@@ -246,17 +265,14 @@ class GeometryCache:
         on = np.array(stance)
         points = corners[on].reshape(-1, 2)
         sp_vertices = points[self._sp_index]
-        inner = inner_soles(corners, self.cop_margin)
+        inner, normals = inner_soles_and_normals(corners, self.cop_margin)
         inner_points = inner[on].reshape(-1, 2)
         inner_vertices = inner_points[self._inner_index]
         if not (_is_hull(sp_vertices, points) and _is_hull(inner_vertices, inner_points)):
             return None
-        soles_inner = tuple(ConvexPolygon(v) for v in inner)
-        facets = None
-        if self._facet_index is not None:
-            facets = _facets(_lifted(soles_inner), self._facet_index)
-            if facets is None:
-                return None
+        soles_inner = tuple(
+            ConvexPolygon.with_normals(v, n) for v, n in zip(inner, normals, strict=True)
+        )
         sp = ConvexPolygon(sp_vertices)
         self.current = SupportGeometry(
             stance=stance,
@@ -265,7 +281,7 @@ class GeometryCache:
             sz=stability_zone(sp, self.sz_ratio),
             soles_inner=soles_inner,
             sp_inner=ConvexPolygon(inner_vertices),
-            alpha_facets=facets,
+            facet_index=self._facet_index,
         )
         self.refreshes += 1
         return self.current

@@ -105,6 +105,16 @@ class ConvexPolygon:
             return [(v[0], v[1])]
         return [(v[i], v[(i + 1) % len(v)]) for i in range(len(v))]
 
+    @classmethod
+    def with_normals(cls, vertices: np.ndarray, normals: np.ndarray) -> ConvexPolygon:
+        """A proper CCW polygon whose inward unit edge normals (n, 2) are already known (edge i
+        from vertex i to i + 1), e.g. a sole shrunk by a margin, whose edges keep their
+        directions: :attr:`halfplanes` is then not recomputed."""
+        polygon = cls(vertices)
+        offsets = np.einsum("ij,ij->i", normals, vertices)
+        polygon.__dict__["halfplanes"] = (normals, offsets)  # the cached_property's slot
+        return polygon
+
     # --- queries -------------------------------------------------------------------------------
     @cached_property
     def halfplanes(self) -> tuple[np.ndarray, np.ndarray]:

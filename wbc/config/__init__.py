@@ -12,6 +12,7 @@ line, the key path and, where it applies, the allowed values::
 
 from wbc.config.balance import BalanceParams, StepLimits
 from wbc.config.cone import ConeParams
+from wbc.config.failure import FailurePolicyParams
 from wbc.config.scenario import Scenario, check_frames, load_scenario
 from wbc.config.stepping import SteppingParams
 from wbc.config.strategies import AlphaSplitConfig, WbcQpConfig, WrenchQpConfig
@@ -23,6 +24,7 @@ __all__ = [
     "BalanceParams",
     "ConeParams",
     "ConfigSource",
+    "FailurePolicyParams",
     "Scenario",
     "StepLimits",
     "SteppingParams",

@@ -8,6 +8,7 @@
       priority: weighted      # wbc_qp: weighted (one QP) | strict (one QP per priority level)
       icp: {k_icp: 100.0}     # every strategy: the ICP layer (BalanceParams)
       stepping: {}            # every strategy: SteppingParams
+      failure: {}             # every strategy: FailurePolicyParams (retry, hold, safe mode)
       tasks:                  # QP strategies: WrenchQpTasks | WbcQpTasks
         posture: {weight: 0.1, priority: 2, kp: 50.0, kd: 10.0}
       constraints:            # QP strategies: WrenchQpConstraints | WbcQpConstraints
@@ -29,6 +30,7 @@ from pydantic_core import PydanticCustomError
 
 from wbc.config.balance import BalanceParams
 from wbc.config.constraints import WbcQpConstraints, WrenchQpConstraints
+from wbc.config.failure import FailurePolicyParams
 from wbc.config.fields import Name, Record, config_value_error, tagged_union
 from wbc.config.stepping import SteppingParams
 from wbc.config.tasks import WbcQpTasks, WrenchQpTasks
@@ -68,11 +70,12 @@ _MEMBERS: dict[str, type[Record]] = {}  # strategy name -> record, filled below
 
 
 class _Strategy(Record):
-    """Keys every strategy takes: the ICP layer and stepping."""
+    """Keys every strategy takes: the ICP layer, stepping and the failure policy."""
 
     type: Literal["balance"] = "balance"
     icp: BalanceParams = Field(default_factory=BalanceParams)
     stepping: SteppingParams = Field(default_factory=SteppingParams)
+    failure: FailurePolicyParams = Field(default_factory=FailurePolicyParams)
 
     @classmethod
     def unknown_key_error(cls, key: str) -> PydanticCustomError:
@@ -88,7 +91,9 @@ class _Strategy(Record):
             allowed_label="used by strategy",
         )
 
-    @field_validator("icp", "stepping", "tasks", "constraints", mode="before", check_fields=False)
+    @field_validator(
+        "icp", "stepping", "failure", "tasks", "constraints", mode="before", check_fields=False
+    )
     @classmethod
     def _empty_is_default(cls, value: Any) -> Any:
         """An empty section keeps every default."""

@@ -3,13 +3,18 @@
 :class:`~wbc.model.measurement.Measurement` (from the plant or a real robot's driver: no
 simulator type) → ``RobotModel.update`` (one Pinocchio pass) → ``BalanceLayer.update`` (the
 paper) → ``SteppingLogic.update`` (phases of a step) → α adjusted to the phase →
-``Strategy.compute``.
-The last tick's records stay available (``last_balance``, ``last_contacts``, ``last_result``)
-for the recorder.
+``Strategy.compute`` inside the failure policy (:mod:`wbc.control.failure_policy`: accept,
+retry cold, hold, safe mode, stop).
+The last tick's records stay available (``last_balance``, ``last_contacts``, ``last_result``,
+``last_outcome``) for the recorder, and the time of each stage (``last_timings``) for the
+benchmarks. A measurement that could not be taken (a non-finite state) goes to
+:meth:`BalanceController.handle_measurement_fault`, which the policy answers too.
 """
 
 from __future__ import annotations
 
+import time
+from collections.abc import Mapping
 from dataclasses import replace
 
 import numpy as np
@@ -19,7 +24,9 @@ from wbc.balance.contact_plan import ContactPlan, Phase
 from wbc.balance.layer import BalanceLayer, BalanceOutput, FeetState
 from wbc.balance.support import sole_corners
 from wbc.config.balance import BalanceParams
+from wbc.config.failure import FailurePolicyParams
 from wbc.config.stepping import SteppingParams
+from wbc.control.failure_policy import FailurePolicy, Outcome
 from wbc.control.stepping import SteppingLogic
 from wbc.distribution.strategy import Strategy, StrategyResult
 from wbc.model.measurement import Measurement
@@ -36,6 +43,17 @@ class BalanceController:
         strategy: distribution strategy.
         balance: ICP-layer parameters.
         stepping: stepping parameters.
+        failure: the failure policy, or its parameters (``FailurePolicy(failure)``; defaults
+            when None). Its solver limits are given to the strategy now
+            (:meth:`~wbc.control.failure_policy.FailurePolicy.attach`).
+
+    Attributes:
+        policy: the failure policy.
+        last_timings: the last :meth:`compute`'s stages [s] (``time.perf_counter``):
+            ``model`` (the Pinocchio update), ``balance`` (ICP layer, stepping, α),
+            ``strategy`` (the strategy inside the policy, retries and fallback included),
+            ``total``, and the strategy's own (``tasks``, ``assemble``, ``solve``, ...) when its
+            result carries a ``timings`` mapping.
     """
 
     def __init__(
@@ -44,9 +62,13 @@ class BalanceController:
         strategy: Strategy,
         balance: BalanceParams | None = None,
         stepping: SteppingParams | None = None,
+        *,
+        failure: FailurePolicy | FailurePolicyParams | None = None,
     ) -> None:
         self.model = model
         self.strategy = strategy
+        self.policy = failure if isinstance(failure, FailurePolicy) else FailurePolicy(failure)
+        self.policy.attach(strategy)
         self.layer = BalanceLayer(model.mass, balance)
         self.stepping = SteppingLogic(model.mass * self.layer.params.g, stepping)
         self.half_size = model.robot.sole_half_size()
@@ -58,11 +80,18 @@ class BalanceController:
         self.last_balance: BalanceOutput | None = None
         self.last_contacts: ContactPlan | None = None
         self.last_result: StrategyResult | None = None
+        self.last_timings: dict[str, float] = {}
+
+    @property
+    def last_outcome(self) -> Outcome | None:
+        """The last tick's outcome (accept, retry, hold, safe, stop), None before the first."""
+        return self.policy.last_outcome
 
     def reset(self) -> None:
-        """Forget plans and phases (a new run)."""
+        """Forget plans, phases and the failure policy's episode and counts (a new run)."""
         self.layer.reset()
         self.stepping.reset()
+        self.policy.reset()
         self._stance = (True, True)
 
     def _hip_and_ankle(self, foot: int) -> tuple[int, int]:
@@ -101,12 +130,72 @@ class BalanceController:
     def compute(self, measurement: Measurement) -> np.ndarray:
         """Joint torques (nj,) [N m] for one measurement; updates the model at its (q, v).
 
+        The strategy's torques whenever it succeeds (untouched); otherwise the failure
+        policy's (a retry's, the last valid ones held, or the safe mode's). An error of the ICP
+        layer or the stepping logic goes to the policy too (no strategy attempt).
+
         Args:
             measurement: time, (q, v) in Pinocchio conventions and the measured normal force
                 of each foot (the stepping logic's weight-shift and touchdown events).
+
+        Raises:
+            ControllerStopped: the failure policy gave up (the error says when, why and the
+                YAML key likely at fault).
         """
+        clock = time.perf_counter
+        t0 = clock()
         model = self.model
         model.update(measurement.q, measurement.v)
+        t1 = clock()
+        self.last_result = None
+        t2 = t1
+        try:
+            try:
+                balance, contacts = self._balance(measurement)
+            except Exception as exc:  # the policy's to handle, as the strategy's errors
+                t2 = clock()
+                step = self.policy.fail(model, measurement.t, exc, kind="balance")
+            else:
+                t2 = clock()
+                self.last_balance, self.last_contacts = balance, contacts
+                step = self.policy.compute(self.strategy, model, balance, contacts, measurement.t)
+        finally:
+            t3 = clock()
+            timings = {"model": t1 - t0, "balance": t2 - t1, "strategy": t3 - t2, "total": t3 - t0}
+            self.last_timings = timings
+        self.last_result = step.result
+        if step.outcome in (Outcome.ACCEPT, Outcome.RETRY):
+            extra = getattr(step.result, "timings", None)
+            if isinstance(extra, Mapping):
+                self.last_timings = {**extra, **timings}
+        return step.tau
+
+    def handle_measurement_fault(self, t: float, error: BaseException) -> np.ndarray:
+        """Joint torques (nj,) [N m] for a tick without a valid measurement.
+
+        The model is not updated (it keeps the last valid state); the failure policy holds the
+        last valid torques, then runs the safe mode at the last valid configuration (no
+        damping: the velocity is unknown), then stops.
+
+        Args:
+            t: the tick's time [s].
+            error: why there is no measurement (``Measurement`` raises on a non-finite state).
+
+        Raises:
+            ControllerStopped: the failure policy gave up.
+        """
+        t0 = time.perf_counter()
+        self.last_result = None
+        try:
+            step = self.policy.fail(self.model, t, error, kind="measurement")
+        finally:
+            self.last_timings = {"total": time.perf_counter() - t0}
+        self.last_result = step.result
+        return step.tau
+
+    def _balance(self, measurement: Measurement) -> tuple[BalanceOutput, ContactPlan]:
+        """ICP layer, stepping logic and the phase's α, at the updated model."""
+        model = self.model
         feet = self.feet_state()
         t = measurement.t
         balance = self.layer.update(
@@ -128,6 +217,4 @@ class BalanceController:
                 alpha[s] = 1.0
             alpha[1 - s] = 1.0 - alpha[s]
             balance = replace(balance, alpha=alpha)
-        result = self.strategy.compute(model, balance, contacts)
-        self.last_balance, self.last_contacts, self.last_result = balance, contacts, result
-        return result.tau
+        return balance, contacts

@@ -3,7 +3,10 @@
 Each one computes torques from a :class:`~wbc.model.measurement.Measurement` (what the plant or a
 real robot's driver reports, no simulator type) and names the extra log columns it fills:
 ``joint_pd`` none; ``balance`` the ICP layer's quantities (ICP, desired ICP and COP, case, α,
-stepping phase).
+stepping phase) and the failure policy's outcome of the tick (``fallback``: accept, retry, hold,
+safe, stop; :mod:`wbc.control.failure_policy`). A tick without a valid measurement goes to
+``handle_measurement_fault``: the balance controller's failure policy answers it, the joint PD
+has none and re-raises.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ import numpy as np
 
 from wbc.config.scenario import ControllerConfig, JointPdConfig
 from wbc.control.balance_controller import BalanceController
+from wbc.control.failure_policy import FailurePolicy
 from wbc.control.joint_pd import JointPD
 from wbc.distribution.registry import make_strategy
 from wbc.model.measurement import Measurement
@@ -35,6 +39,7 @@ BALANCE_COLUMNS = (
     "alpha_law_0",
     "phase",
     "steps",
+    "fallback",
 )
 
 
@@ -45,6 +50,11 @@ class ScenarioController(Protocol):
 
     def compute(self, measurement: Measurement) -> np.ndarray:
         """Joint torques (nj,) [N m]; updates the model at the measurement's (q, v)."""
+        ...
+
+    def handle_measurement_fault(self, t: float, error: Exception) -> np.ndarray:
+        """Joint torques (nj,) [N m] for a tick whose measurement could not be taken (``error``,
+        e.g. a non-finite state), or ``error`` raised again."""
         ...
 
     def extra_row(self) -> tuple[float | str, ...]:
@@ -64,6 +74,9 @@ class _JointPdRun:
     def compute(self, measurement: Measurement) -> np.ndarray:
         return self.controller.compute(measurement.q, measurement.v)
 
+    def handle_measurement_fault(self, t: float, error: Exception) -> np.ndarray:
+        raise error  # no failure policy: the run ends with the measurement's error
+
     def extra_row(self) -> tuple[float | str, ...]:
         return ()
 
@@ -79,21 +92,32 @@ class BalanceRun:
     def compute(self, measurement: Measurement) -> np.ndarray:
         return self.controller.compute(measurement)
 
+    def handle_measurement_fault(self, t: float, error: Exception) -> np.ndarray:
+        return self.controller.handle_measurement_fault(t, error)
+
     def extra_row(self) -> tuple[float | str, ...]:
+        """The layer's values of the last tick that had them (NaN before any), the applied α
+        (NaN in safe mode and on a stop: no strategy result applied) and the tick's outcome."""
         b = self.controller.last_balance
         r = self.controller.last_result
         c = self.controller.last_contacts
-        if b is None or r is None or c is None:
+        outcome = self.controller.last_outcome
+        if outcome is None:
             raise RuntimeError("extra_row before compute")
+        alpha = (np.nan, np.nan) if r is None else tuple(r.alpha)
+        steps = float(self.controller.stepping.steps_taken)
+        if b is None or c is None:  # no valid measurement yet
+            return (*(np.nan,) * 6, "", *alpha, np.nan, "", steps, outcome.value)
         return (
             *b.icp,
             *b.icp_d,
             *b.cop_d,
             b.case.value,
-            *r.alpha,
+            *alpha,
             float(b.alpha[0]),
             c.phase.value,
-            float(self.controller.stepping.steps_taken),
+            steps,
+            outcome.value,
         )
 
     def support_polygon(self) -> np.ndarray | None:
@@ -108,4 +132,7 @@ def make_controller(
     if isinstance(config, JointPdConfig):
         return _JointPdRun(JointPD(model, q_ref, config.kp, config.kd, config.gravity_compensation))
     strategy = make_strategy(config, model, q_ref)
-    return BalanceRun(BalanceController(model, strategy, config.icp, config.stepping))
+    policy = FailurePolicy.from_config(config)
+    return BalanceRun(
+        BalanceController(model, strategy, config.icp, config.stepping, failure=policy)
+    )

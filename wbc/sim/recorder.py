@@ -1,7 +1,10 @@
 """Recorder: one CSV row per recorded tick, written and flushed as the run goes.
 
 The file is line-buffered, so an interrupted run keeps every row recorded before the interruption
-(pandas reads it with ``pandas.read_csv``). Values are written with ``repr`` precision for floats.
+(pandas reads it with ``pandas.read_csv``). Values are written with ``repr`` precision for floats
+(``nan`` for a value that does not exist at that tick, e.g. the torques of the tick where the
+failure policy stopped); text cells (the case, the phase, the ``fallback`` outcome) as they are,
+quoted as CSV quotes them if they hold a comma, a quote or a line break.
 """
 
 from __future__ import annotations
@@ -11,6 +14,15 @@ from pathlib import Path
 from types import TracebackType
 
 __all__ = ["Recorder"]
+
+_NEEDS_QUOTES = frozenset(',"\n\r')
+
+
+def _text(value: str) -> str:
+    """A text cell: as it is, or in double quotes (inner quotes doubled) when it must be."""
+    if _NEEDS_QUOTES.isdisjoint(value):
+        return value
+    return '"' + value.replace('"', '""') + '"'
 
 
 class Recorder:
@@ -33,7 +45,9 @@ class Recorder:
         """Write one row; ``values`` in column order."""
         if len(values) != len(self.columns):
             raise ValueError(f"row has {len(values)} values for {len(self.columns)} columns")
-        self._file.write(",".join(v if isinstance(v, str) else repr(float(v)) for v in values))
+        self._file.write(
+            ",".join(_text(v) if isinstance(v, str) else repr(float(v)) for v in values)
+        )
         self._file.write("\n")
         self.rows += 1
 

@@ -1,22 +1,28 @@
 """Scenario runner: builds robot, stance, plant and controller from a :class:`Scenario` and runs it.
 
 One tick: ``plant.measure()`` → controller → ``plant.step`` → recorder row. The run stops at the end
-of the scenario or at the first detected fall. A :class:`RunSummary` is returned (and printed by
-``wbc run``, which also draws the figures: the runner does not import ``wbc.report``).
+of the scenario, at the first detected fall, or when the balance controller's failure policy
+stops (:class:`~wbc.exceptions.ControllerStopped`: its tick is logged, with NaN torques and
+contacts, since nothing is applied). A measurement that cannot be taken (a non-finite state)
+goes to the controller's ``handle_measurement_fault`` (the failure policy) instead of ending the
+loop. A :class:`RunSummary` is returned (and printed by ``wbc run``, which also draws the
+figures: the runner does not import ``wbc.report``).
 """
 
 from __future__ import annotations
 
 import json
 import time
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from datetime import datetime
 from pathlib import Path
 
 import numpy as np
 
 from wbc.config.scenario import ControllerConfig, Scenario, check_frames
-from wbc.exceptions import ModelError
+from wbc.control.failure_policy import OUTCOMES
+from wbc.exceptions import ControllerStopped, ModelError, WbcError
 from wbc.model.robot import Robot, load_robot
 from wbc.model.robot_model import RobotModel
 from wbc.model.stance import compute_stance
@@ -31,6 +37,7 @@ __all__ = [
     "build_plant",
     "default_out_dir",
     "prepare_run",
+    "run_prepared",
     "run_scenario",
 ]
 
@@ -60,6 +67,12 @@ class RunSummary:
         push_windows: ``(start, end)`` [s] of each push, for the figures ``wbc run`` draws.
         sz_ratio: the balance layer's SZ scale factor; None when the run has no balance layer
             (no Fig. 7).
+        fallback_counts: ticks per failure-policy outcome (``accept``, ``retry``, ``hold``,
+            ``safe``, ``stop``: the log's ``fallback`` column when every tick is logged); empty
+            when the controller has no failure policy (joint PD).
+        stopped: the failure policy's stop (``stopped by the failure policy at t = … s: …``),
+            or None.
+        stop_time: the stopping tick's time [s], or None.
     """
 
     scenario: str
@@ -77,12 +90,18 @@ class RunSummary:
     log_path: Path
     push_windows: tuple[tuple[float, float], ...] = ()
     sz_ratio: float | None = None
+    fallback_counts: Mapping[str, int] = field(default_factory=dict)
+    stopped: str | None = None
+    stop_time: float | None = None
 
     def lines(self) -> list[str]:
         """Human-readable summary lines."""
-        outcome = (
-            f"FELL at t = {self.fall_time:.3f} s ({self.fall_reason})" if self.fell else "standing"
-        )
+        if self.stopped is not None:
+            outcome = self.stopped
+        elif self.fell:
+            outcome = f"FELL at t = {self.fall_time:.3f} s ({self.fall_reason})"
+        else:
+            outcome = "standing"
         ix, iy, iz = self.impulse_total
         speed = self.simulated / max(self.wall_time, 1e-9)
         return [
@@ -91,10 +110,18 @@ class RunSummary:
             f"{self.wall_time:.2f} s wall ({speed:.2f}x real time)",
             f"pushes        total impulse ({ix:.2f}, {iy:.2f}, {iz:.2f}) N s",
             f"outcome       {outcome}",
+            *self._fallback_lines(),
             f"base drift    {self.max_base_drift * 100:.2f} cm max (horizontal)",
             f"COM speed     {self.max_com_speed:.3f} m/s max (horizontal)",
             f"log           {self.log_path}",
         ]
+
+    def _fallback_lines(self) -> list[str]:
+        """``fallback      accept 298, retry 0, hold 2, safe 0, stop 0 (ticks)``, if counted."""
+        if not self.fallback_counts:
+            return []
+        counts = ", ".join(f"{name} {self.fallback_counts.get(name, 0)}" for name in OUTCOMES)
+        return [f"fallback      {counts} (ticks)"]
 
 
 def default_out_dir(scenario: Scenario, root: Path = Path("runs")) -> Path:
@@ -166,6 +193,7 @@ def prepare_run(
 
     Raises:
         ConfigError: a push body or a task-stack frame the robot does not have (at its YAML line).
+        ControllerStopped: the failure policy stopped while settling.
     """
     robot = load_robot(scenario.robot)
     # Frames named by the task stack, at their YAML line: base_orientation orients a frame
@@ -176,7 +204,21 @@ def prepare_run(
     model = RobotModel(robot)
     config = controller_config if controller_config is not None else scenario.controller
     controller = make_controller(config, model, stance.q[model.actuated_v + 1])
-    state = plant.reset(stance.q, settle_time=scenario.stance.settle_time, hold=controller.compute)
+    try:
+        state = plant.reset(
+            stance.q, settle_time=scenario.stance.settle_time, hold=controller.compute
+        )
+    except ControllerStopped as stop:
+        raise ControllerStopped(
+            f"while settling (the run's t = 0 is after it): {stop.reason}",
+            tick=stop.tick,
+            t=stop.t,
+            phase=stop.phase,
+            level=stop.level,
+            status=stop.status,
+            key=stop.key,
+            counts=stop.counts,
+        ) from stop
     if isinstance(controller, BalanceRun):
         controller.controller.reset()  # the run starts with no plan and double support
     return PreparedRun(robot, plant, model, controller, state)
@@ -214,11 +256,33 @@ def _polygon_changed(polygon: np.ndarray, last: np.ndarray | None, tol: float = 
 
 
 def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
-    """Run ``scenario``; write ``log.csv`` into ``out_dir`` (a fresh ``runs/...`` if None)."""
-    prepared = prepare_run(scenario)
+    """Run ``scenario``; write ``log.csv`` into ``out_dir`` (a fresh ``runs/...`` if None).
+
+    Raises:
+        ConfigError: see :func:`prepare_run`.
+        ControllerStopped: the failure policy stopped while settling (a stop during the run
+            ends it with a summary instead).
+        SimulationDiverged: MuJoCo diverged.
+    """
+    return run_prepared(scenario, prepare_run(scenario), out_dir)
+
+
+def _measure(plant: MujocoPlant, controller: ScenarioController) -> np.ndarray:
+    """This tick's torques: from the measurement, or the controller's answer to its absence."""
+    try:
+        measurement = plant.measure()
+    except WbcError as error:  # a non-finite state: Measurement refuses it
+        return controller.handle_measurement_fault(plant.time, error)
+    return controller.compute(measurement)  # also updates the model at the measured (q, v)
+
+
+def run_prepared(
+    scenario: Scenario, prepared: PreparedRun, out_dir: Path | None = None
+) -> RunSummary:
+    """Run ``scenario`` from ``prepared`` (:func:`prepare_run`'s, possibly adjusted by the
+    caller: a test's plant or strategy); write ``log.csv`` into ``out_dir``."""
     robot, plant, model = prepared.robot, prepared.plant, prepared.model
     controller, state = prepared.controller, prepared.state
-    control = controller.compute
     out = out_dir if out_dir is not None else default_out_dir(scenario)
     joints = robot.description.joint_names
     columns = (
@@ -235,13 +299,22 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
     wall0 = time.perf_counter()
     tick = 0
     last_polygon: np.ndarray | None = None
+    stopped: ControllerStopped | None = None
+    nan_tail = (np.nan,) * (len(_COLUMNS_STATE) - 10 + 2 * len(joints))  # contacts and torques
     with (
         Recorder(out / LOG_FILE, columns) as recorder,
         (out / POLYGON_FILE).open("w", buffering=1, encoding="utf-8") as polygons,
     ):
         for tick in range(1, ticks + 1):
-            tau = control(plant.measure())  # also updates the model at the measured (q, v)
             t, base = state.t, state.q[:3].copy()
+            try:
+                tau = _measure(plant, controller)
+            except ControllerStopped as stop:
+                # Nothing is applied: the state at the tick's start, NaN contacts and torques.
+                stopped = stop
+                com, vcom = model.com.copy(), model.vcom.copy()
+                recorder.append((t, *base, *com, *vcom, *nan_tail, *controller.extra_row()))
+                break
             com, vcom, extra = model.com.copy(), model.vcom.copy(), controller.extra_row()
             polygon = controller.support_polygon()
             if polygon is not None and _polygon_changed(polygon, last_polygon):
@@ -276,9 +349,7 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
         if scenario.pushes
         else np.zeros(3)
     )
-    sz_ratio = (
-        controller.controller.layer.params.sz_ratio if isinstance(controller, BalanceRun) else None
-    )
+    balance = controller.controller if isinstance(controller, BalanceRun) else None
     return RunSummary(
         scenario=scenario.name,
         robot=robot.name,
@@ -294,5 +365,8 @@ def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
         wall_time=wall,
         log_path=out / LOG_FILE,
         push_windows=tuple((p.start, p.end) for p in scenario.pushes),
-        sz_ratio=sz_ratio,
+        sz_ratio=None if balance is None else balance.layer.params.sz_ratio,
+        fallback_counts={} if balance is None else dict(balance.policy.counts),
+        stopped=None if stopped is None else str(stopped),
+        stop_time=None if stopped is None else stopped.t,
     )

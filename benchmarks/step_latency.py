@@ -25,9 +25,12 @@ Run::
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import os
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -53,7 +56,27 @@ def _stats(values: list[float]) -> dict[str, float]:
     }
 
 
+@contextlib.contextmanager
+def _quiet_stdout() -> Iterator[None]:
+    """Silence writes to file descriptor 1 (OSQP prints "Polishing not needed" from C)."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    with open(os.devnull, "w") as devnull:
+        os.dup2(devnull.fileno(), 1)
+        try:
+            yield
+        finally:
+            os.dup2(saved, 1)
+            os.close(saved)
+
+
 def run(robot: str, strategy: str, seconds: float, solver: str | None) -> dict[str, Any]:
+    """Stage statistics [µs] of one preset run, with the solvers' own printing silenced."""
+    with _quiet_stdout():
+        return _run(robot, strategy, seconds, solver)
+
+
+def _run(robot: str, strategy: str, seconds: float, solver: str | None) -> dict[str, Any]:
     """Stage statistics [µs] of one preset run (``solver`` overrides the preset's)."""
     scenario = load_scenario(TASKS / f"{robot}_{strategy}.yaml")
     config = scenario.controller

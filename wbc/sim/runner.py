@@ -11,6 +11,7 @@ figures: the runner does not import ``wbc.report``).
 
 from __future__ import annotations
 
+import gc
 import json
 import time
 from collections.abc import Mapping
@@ -296,6 +297,10 @@ def run_prepared(
     max_speed = 0.0
     ticks = round(scenario.duration / scenario.control.period)
     every = scenario.log.every
+    # The setup's objects (models, plant, solver workspaces) move to a generation the collector
+    # never scans during the loop: a full collection of them took 38-65 ms inside one tick.
+    gc.collect()
+    gc.freeze()
     wall0 = time.perf_counter()
     tick = 0
     last_polygon: np.ndarray | None = None
@@ -344,6 +349,7 @@ def run_prepared(
             if state.fallen:
                 break
     wall = time.perf_counter() - wall0
+    gc.unfreeze()
     impulse = (
         np.sum([p.impulse_world for p in _pushes(scenario)], axis=0)
         if scenario.pushes

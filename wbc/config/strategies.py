@@ -6,6 +6,7 @@
       strategy: wbc_qp        # alpha_split | wrench_qp | wbc_qp
       solver: proxqp          # QP strategies: an installed qpsolvers name ("proxsuite" = proxqp)
       priority: weighted      # wbc_qp: weighted (one QP) | strict (one QP per priority level)
+      formulation: full       # wbc_qp: full (τ a variable) | reduced (τ eliminated, same τ)
       icp: {k_icp: 100.0}     # every strategy: the ICP layer (BalanceParams)
       stepping: {}            # every strategy: SteppingParams
       failure: {}             # every strategy: FailurePolicyParams (retry, hold, safe mode)
@@ -136,10 +137,13 @@ class WbcQpConfig(_QpStrategy):
 
     Attributes:
         priority: ``weighted`` (one QP) or ``strict`` (one QP per task priority level).
+        formulation: ``full`` (τ a QP variable) or ``reduced`` (τ eliminated through the
+            actuated rows of the dynamics: a QP over (v̇, w₀, w₁), the same τ).
     """
 
     strategy: Literal["wbc_qp"] = "wbc_qp"
     priority: Literal["weighted", "strict"] = "weighted"
+    formulation: Literal["full", "reduced"] = "full"
     tasks: WbcQpTasks = Field(default_factory=WbcQpTasks)
     constraints: WbcQpConstraints = Field(default_factory=WbcQpConstraints)
 

@@ -44,6 +44,7 @@ the problem primal infeasible. The row count never changes.
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 import numpy as np
@@ -78,8 +79,8 @@ def ground_frame_of_sole(model: RobotModel, foot: int) -> np.ndarray:
     ground (its cone's 0.49 met in the sole frame).
     """
     R = model.sole_placements_world[foot].rotation
-    yaw = float(np.arctan2(R[1, 0], R[0, 0]))
-    c, s = np.cos(yaw), np.sin(yaw)
+    yaw = math.atan2(R[1, 0], R[0, 0])
+    c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
@@ -190,7 +191,9 @@ class ContactWrenchCone:
         self._u_active = np.zeros(m)
         self.f_min, self.f_max = 0.0, np.inf
         self._active = True
+        self._state: tuple[bool, float] | None = None  # what set_stance last applied
         self.set_normal_force_bounds(f_min, f_max)
+        self._rotation = np.zeros((6, 6))
         self.set_sole_rotation(np.eye(3))
 
     @property
@@ -218,6 +221,7 @@ class ContactWrenchCone:
         self.f_min, self.f_max = f_min, f_max
         self._l_active[0] = f_min
         self._u_active[0] = f_max
+        self._state = None
         if self._active:
             self.inequality.l[:] = self._l_active
             self.inequality.u[:] = self._u_active
@@ -225,18 +229,29 @@ class ContactWrenchCone:
     def set_active(self, active: bool) -> None:
         """Bound the wrench (True) or relax every row (False); the shape stays."""
         self._active = bool(active)
+        self._state = None
         if self._active:
             self.inequality.l[:] = self._l_active
             self.inequality.u[:] = self._u_active
         else:
             self.inequality.relax()
 
+    def set_stance(self, active: bool, f_min: float) -> None:
+        """:meth:`set_normal_force_bounds` ``(f_min)`` and :meth:`set_active` ``(active)``,
+        skipped when both are what the last call set (the per-tick path of a strategy)."""
+        state = (bool(active), float(f_min))
+        if state != self._state:
+            self.set_normal_force_bounds(f_min)
+            self.set_active(active)
+            self._state = state
+
     def set_sole_rotation(self, rotation_sole_to_world: np.ndarray) -> Inequality:
         """Rewrite C for a sole rotation R (3, 3): :math:`C = C^s\\,\\mathrm{diag}(R^T, R^T)`."""
-        C = self.inequality.C
-        s = self._block.start
-        np.matmul(self.rows_sole[:, :3], rotation_sole_to_world.T, out=C[:, s : s + 3])
-        np.matmul(self.rows_sole[:, 3:], rotation_sole_to_world.T, out=C[:, s + 3 : s + 6])
+        rotation = self._rotation  # diag(R^T, R^T) (6, 6), zero off the diagonal blocks
+        R_T = rotation_sole_to_world.T
+        rotation[:3, :3] = R_T
+        rotation[3:, 3:] = R_T
+        np.matmul(self.rows_sole, rotation, out=self.inequality.C[:, self._block])
         return self.inequality
 
     def update(self, model: RobotModel) -> Inequality:
@@ -284,11 +299,12 @@ def update_cones(
     balance: BalanceOutput,
     contacts: ContactPlan,
 ) -> None:
-    """Rotate each cone into the ground frame under its sole, relax a swing foot's, and set the
-    stance feet's minimum normal force (with the layer's g: :math:`\\omega_0^2 z`)."""
+    """Rotate each stance foot's cone into the ground frame under its sole, relax a swing
+    foot's (its rows are then free: not rotated), and set the stance feet's minimum normal
+    force (with the layer's g: :math:`\\omega_0^2 z`)."""
     weight = model.mass * balance.omega0**2 * float(balance.com[2])
     f_min = stance_min_force(params, weight, contacts)
     for cone, on in zip(cones, contacts.stance, strict=True):
-        cone.update(model)  # ground frame at the sole's yaw
-        cone.set_active(on)
-        cone.set_normal_force_bounds(f_min)
+        if on:
+            cone.update(model)  # ground frame at the sole's yaw
+        cone.set_stance(on, f_min)

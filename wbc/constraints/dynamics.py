@@ -25,7 +25,7 @@ from wbc.exceptions import WbcError
 from wbc.model.robot_model import RobotModel
 from wbc.qp.layout import VariableLayout
 from wbc.qp.records import Equality
-from wbc.tasks.base import block_size, count_feet
+from wbc.tasks.base import block_size, count_feet, index_run
 
 __all__ = ["DynamicsConstraint"]
 
@@ -52,7 +52,8 @@ class DynamicsConstraint:
         self._wrench = [layout.wrench(i) for i in range(self.n_feet)]
         self.equality = Equality.zeros(name, self.nv, layout.size)
         self.in_contact = np.ones(self.n_feet, dtype=bool)
-        self._selection_ready = False
+        self._selection_in: np.ndarray | None = None  # the A holding -S^T
+        self._actuated: slice | np.ndarray = np.zeros(0, dtype=int)
 
     def set_contacts(self, in_contact: Sequence[bool]) -> None:
         """Which feet transmit their wrench block (one flag per foot)."""
@@ -76,16 +77,19 @@ class DynamicsConstraint:
                 f"the model {len(model.sole_frame_ids)} soles"
             )
         A, b = self.equality.A, self.equality.b
-        if not self._selection_ready:
+        if self._selection_in is not A:  # once per A array (an assembler adopts the record's)
             A[:, self._tau] = 0.0
             A[model.actuated_v, np.arange(self._tau.start, self._tau.stop)] = -1.0  # -S^T
-            self._selection_ready = True
+            self._selection_in = A
+            self._actuated = index_run(model.actuated_v)
         A[:, self._dv] = model.M
+        J_soles = model.J_soles
         for i, block in enumerate(self._wrench):
             if self.in_contact[i]:
-                A[:, block] = -model.J_soles[i].T
+                np.negative(J_soles[i].T, out=A[:, block])
             else:
                 A[:, block] = 0.0
         np.negative(model.h, out=b)
-        b[model.actuated_v] -= model.joint_damping * model.v[model.actuated_v]
+        act = self._actuated
+        b[act] -= model.joint_damping * model.v[act]
         return self.equality

@@ -28,18 +28,34 @@ ones that see released wrenches (:attr:`wbc.tasks.base.Task.sees_released_wrench
 regularisation, which then holds it at exactly zero; bounds lb = ub = 0 instead made quadprog
 fail), its motion rows are zeroed and its swing task, if it has a target, tracks it.
 
-Priorities: ``weighted`` solves one QP with the tasks' weights (warm-started from the last
-solution); ``strict`` solves one QP per priority level, each keeping the optimum of the levels
-above (:func:`~wbc.qp.hierarchy.solve_assembler_hierarchy`).
+Priorities: ``weighted`` solves one QP with the tasks' weights; ``strict`` solves one QP per
+priority level, each keeping the optimum of the levels above
+(:func:`~wbc.qp.hierarchy.solve_assembler_hierarchy`). Each QP shape has its persistent solver
+backend (:func:`~wbc.qp.backends.make_backend`: created once, warm-started from the last
+accepted solution, "found" only when the residuals re-check), bounded by ``max_iter`` and
+``time_limit`` where the solver has them; :meth:`InverseDynamicsFormulation.reset_warm_start`
+makes the next solve cold.
+
+Forms: ``full`` solves for :math:`x = [\\dot v, \\tau, w]`. ``reduced`` eliminates τ: the
+actuated rows of the dynamics define it,
+:math:`\\tau = M_a \\dot v + h_a + D v_a - \\sum_i J_{i,a}^T w_i`, so the QP is over
+:math:`(\\dot v, w)` with only the six floating-base rows of the dynamics as equalities and the
+torque bounds as inequality rows (:class:`~wbc.qp.problem.Elimination`): the same QP on the
+set where the eliminated rows hold, with nj variables and nj equality rows fewer and nj
+inequality rows more, τ recovered from the solution.
 
 The :class:`~wbc.qp.problem.QpAssembler` is built at the first :meth:`compute` after the set of
-tasks or contacts changed and refilled in place every tick after that.
+tasks or contacts changed and refilled in place every tick after that: the tasks and
+constraints write into their rows of its stacked arrays (the records' arrays are views of
+them), a task with weight 0 or off (a released contact's motion task, a swing task without
+a target) is not updated, a released cone is not rotated, and H is formed once per tick.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
 from typing import Literal, TypeVar
 
 import numpy as np
@@ -52,18 +68,25 @@ from wbc.constraints.contact_wrench_cone import ContactWrenchCone, ground_frame_
 from wbc.constraints.dynamics import DynamicsConstraint
 from wbc.constraints.joint_acceleration_limits import JointAccelerationLimits
 from wbc.constraints.torque_limits import TorqueLimits
-from wbc.exceptions import WbcError
+from wbc.exceptions import InfeasibleProblem, WbcError
 from wbc.model.robot_model import RobotModel
-from wbc.qp.hierarchy import HierarchySolution, solve_assembler_hierarchy
+from wbc.qp.backends import QpBackend, make_backend
+from wbc.qp.hierarchy import HierarchyBackends, HierarchySolution, solve_assembler_hierarchy
 from wbc.qp.layout import VariableLayout
-from wbc.qp.problem import QpAssembler
+from wbc.qp.problem import Elimination, QpAssembler, QpProblem
 from wbc.qp.records import Equality
-from wbc.qp.solve import Solution, resolve_solver, solve_qp
+from wbc.qp.solve import Solution, resolve_solver
 from wbc.tasks.base import AccelerationTask, Task
 from wbc.tasks.foot_contact import FootContactTask
 from wbc.tasks.swing_foot import SwingFootTask
 
-__all__ = ["STRICT_SETTINGS", "Contact", "InverseDynamicsFormulation", "InverseDynamicsResult"]
+__all__ = [
+    "FORMS",
+    "STRICT_SETTINGS",
+    "Contact",
+    "InverseDynamicsFormulation",
+    "InverseDynamicsResult",
+]
 
 #: Solver settings for the strict hierarchy's reduced QPs (12 free variables, 76 inequality
 #: rows). At their weighted-QP tolerances ProxQP (eps_abs 1e-10) reached its iteration limit and
@@ -75,6 +98,9 @@ STRICT_SETTINGS: dict[str, dict[str, float | int]] = {
 }
 
 _PRIORITIES = ("weighted", "strict")
+
+#: The QP's forms: ``full`` over (v̇, τ, w), ``reduced`` over (v̇, w) with τ eliminated.
+FORMS = ("full", "reduced")
 
 TaskT = TypeVar("TaskT", bound=Task)
 
@@ -88,13 +114,19 @@ class InverseDynamicsResult:
         dv: generalized accelerations :math:`\\dot v` (nv,) [m/s², rad/s²].
         wrench_feet_world: contact wrench of each sole (force, moment about the sole origin),
             world axes (n_soles, 6) [N, N m]; zero for a released one.
-        solution: the solver's record (residuals re-checked), or the strict hierarchy's.
+        solution: the solver's record (residuals re-checked), or the strict hierarchy's; its x
+            is the full decision vector in either form (in ``reduced`` form its residuals and
+            objective are the reduced QP's).
+        timings: ``tasks`` (task and constraint updates), ``assemble``, ``solve`` (the solver
+            backend's calls) [s], from ``time.perf_counter``; in strict mode ``assemble``
+            includes the null-space projections of the levels.
     """
 
     tau: np.ndarray
     dv: np.ndarray
     wrench_feet_world: np.ndarray
     solution: Solution | HierarchySolution
+    timings: Mapping[str, float] = field(default_factory=dict)
 
 
 @dataclass(eq=False)
@@ -122,6 +154,8 @@ class Contact:
     swing: SwingFootTask | None
     in_stance: bool = True
     anchored: bool = False
+    #: (in stance, f_min, tracking a target) last applied to the cone and tasks (None: never)
+    applied: tuple[bool, float, bool] | None = field(default=None, repr=False)
 
     @property
     def equality(self) -> Equality:
@@ -136,6 +170,11 @@ class InverseDynamicsFormulation:
         model: the controller's robot model (sizes the QP: nv, nj, one wrench block per sole).
         solver: QP solver name (any installed in qpsolvers; ``proxsuite`` = ``proxqp``).
         priority: ``weighted`` (one QP) or ``strict`` (one QP per priority level).
+        form: ``full`` (τ a variable) or ``reduced`` (τ eliminated; module docstring).
+        max_iter: iteration limit of each solver call (None: the solver's own), where the
+            solver has one (:attr:`wbc.qp.backends.QpBackend.honours`).
+        time_limit: time limit of each solver call [s] (None: the solver's own), where the
+            solver has one.
 
     Attributes:
         layout: the decision vector's layout.
@@ -145,21 +184,39 @@ class InverseDynamicsFormulation:
         contacts: the declared contacts, in the order they were added.
         torque_limits: the torque bounds, or None.
         acceleration_limits: the joint-acceleration bounds, or None.
-        last_solution: the last tick's solver record, or None before the first.
+        last_solution: the last tick's solver record (also a rejected one, before the error),
+            or None before the first.
 
     Raises:
-        WbcError: an unknown priority.
-        SolverError: a solver that is not installed.
+        WbcError: an unknown priority or form.
+        SolverError: a solver that is not installed, or a limit out of range.
     """
 
     def __init__(
-        self, model: RobotModel, *, solver: str, priority: Literal["weighted", "strict"]
+        self,
+        model: RobotModel,
+        *,
+        solver: str,
+        priority: Literal["weighted", "strict"],
+        form: Literal["full", "reduced"] = "full",
+        max_iter: int | None = None,
+        time_limit: float | None = None,
     ) -> None:
         if priority not in _PRIORITIES:
             raise WbcError(f"wbc_qp: priority {priority!r}; allowed: {', '.join(_PRIORITIES)}")
+        if form not in FORMS:
+            raise WbcError(f"wbc_qp: formulation {form!r}; allowed: {', '.join(FORMS)}")
         self.model = model
         self.solver = resolve_solver(solver)
         self.priority: Literal["weighted", "strict"] = priority
+        self.form: Literal["full", "reduced"] = form
+        # The limits are checked by the backends' own rules, on a throwaway one-variable backend.
+        make_backend(self.solver, QpProblem.zeros(1), max_iter=max_iter, time_limit=time_limit)
+        self.max_iter = max_iter
+        self.time_limit = time_limit
+        self._backend: QpBackend | None = None  # the weighted QP's
+        self._hierarchy: HierarchyBackends | None = None  # the strict levels'
+        self._elimination: Elimination | None = None
         self.sole_frames = tuple(model.model.frames[f].name for f in model.sole_frame_ids)
         nj = len(model.actuated_v)
         self.layout = VariableLayout.inverse_dynamics(model.nv, nj, len(self.sole_frames))
@@ -176,6 +233,8 @@ class InverseDynamicsFormulation:
         self._holds_released = False
         self._wrench_tasks: list[Task] = []  # tasks whose rows may touch a wrench block
         self._released: list[slice] = [self.layout.wrench(i) for i in range(len(self.sole_frames))]
+        self._dynamics_flags: tuple[bool, ...] = (False,) * len(self.sole_frames)
+        self._hard_contacts: list[Contact] = []
         self._x = np.zeros(self.layout.size)
         self.last_solution: Solution | HierarchySolution | None = None
 
@@ -335,8 +394,39 @@ class InverseDynamicsFormulation:
 
     @property
     def x(self) -> np.ndarray:
-        """The last solution (n,) (the warm start of the next weighted solve); do not modify."""
+        """The last accepted solution (n,), the full decision vector; do not modify."""
         return self._x
+
+    @property
+    def elimination(self) -> Elimination | None:
+        """The τ elimination of the ``reduced`` form (None in ``full`` form)."""
+        _ = self.assembler
+        return self._elimination
+
+    @property
+    def backend(self) -> QpBackend | None:
+        """The weighted QP's persistent solver backend (None before the first build)."""
+        return self._backend
+
+    @property
+    def level_backends(self) -> HierarchyBackends | None:
+        """The strict levels' persistent backends (None before the first build)."""
+        return self._hierarchy
+
+    def reset_warm_start(self) -> None:
+        """Forget the solvers' warm starts: the next solve (every level) starts cold."""
+        if self._backend is not None:
+            self._backend.reset()
+        if self._hierarchy is not None:
+            self._hierarchy.reset()
+
+    def set_solver_limits(self, *, max_iter: int | None, time_limit: float | None) -> None:
+        """Iteration and time limits of each solver call from the next tick (None: the
+        solver's own); the backends are made again (cold)."""
+        make_backend(self.solver, QpProblem.zeros(1), max_iter=max_iter, time_limit=time_limit)
+        self.max_iter, self.time_limit = max_iter, time_limit
+        self._backend = None
+        self._hierarchy = None
 
     def _build(self) -> QpAssembler:
         equalities = [self.dynamics.equality]
@@ -349,14 +439,41 @@ class InverseDynamicsFormulation:
             for t in self.tasks
             if not t.sees_released_wrenches and not isinstance(t, AccelerationTask)
         ]
-        return QpAssembler(
+        self._hard_contacts = [c for c in self.contacts if c.hard]
+        assembler = QpAssembler(
             self.layout,
             [t.objective for t in self.tasks],
             equalities,
             inequalities,
             lb=self._lb,
             ub=self._ub,
+            shared_rows=True,  # the rows are the problem's: no copies (check() after solving)
         )
+        self._elimination = None
+        problem = assembler.problem
+        if self.form == "reduced":
+            # τ's columns, and the dynamics' actuated rows (the first equality): -S^T there.
+            # Only those rows involve τ (the contacts act on v̇, the cones on the wrenches).
+            tau = self.layout.slice("tau")
+            columns = np.arange(tau.start, tau.stop)
+            self._elimination = Elimination(
+                assembler, columns, self.model.actuated_v, free_rows=True
+            )
+            problem = self._elimination.problem
+        shape = (problem.n, problem.n_eq, problem.n_ineq)
+        backend = self._backend
+        if backend is None or (backend.n, backend.n_eq, backend.n_ineq) != shape:
+            self._backend = make_backend(
+                self.solver, problem, max_iter=self.max_iter, time_limit=self.time_limit
+            )
+        if self._hierarchy is None:
+            settings = dict(STRICT_SETTINGS.get(self.solver, {}))
+            level_max_iter = settings.pop("max_iter", None)  # the levels' own, unless limited
+            max_iter = level_max_iter if self.max_iter is None else self.max_iter
+            self._hierarchy = HierarchyBackends(
+                self.solver, max_iter=max_iter, time_limit=self.time_limit, **settings
+            )
+        return assembler
 
     # --- each tick ----------------------------------------------------------------------------
 
@@ -405,28 +522,34 @@ class InverseDynamicsFormulation:
                 continue
             if target is not None and contact.swing is None:
                 raise WbcError(f"set_stance: contact {contact.frame!r} has no swing task")
-            cone = contact.cone
-            cone.set_active(on)
             f_min = contact.cone_params.f_min if min_normal_force is None else min_normal_force
-            cone.set_normal_force_bounds(f_min)
-            contact.task.set_active(on)
+            state = (on, float(f_min), target is not None)
+            if contact.applied != state:  # a phase change: cone bounds and task switches
+                cone = contact.cone
+                cone.set_active(on)
+                cone.set_normal_force_bounds(f_min)
+                contact.task.set_active(on)
+                if contact.swing is not None:
+                    contact.swing.set_active(target is not None)
+                contact.applied = state
             if not on:
                 contact.anchored = False
             contact.in_stance = on
-            if contact.swing is not None:
-                contact.swing.set_active(target is not None)
-                if target is not None:
-                    contact.swing.set_reference(
-                        target.position, target.velocity, target.acceleration, target.yaw
-                    )
+            if target is not None and contact.swing is not None:
+                contact.swing.set_reference(
+                    target.position, target.velocity, target.acceleration, target.yaw
+                )
         self._set_dynamics_contacts()
 
     def _set_dynamics_contacts(self) -> None:
         on = [False] * len(self.sole_frames)
         for contact in self.contacts:
             on[contact.foot] = contact.in_stance
-        self.dynamics.set_contacts(on)
-        self._released = [self.layout.wrench(i) for i, s in enumerate(on) if not s]
+        flags = tuple(on)
+        if flags != self._dynamics_flags:
+            self.dynamics.set_contacts(on)
+            self._released = [self.layout.wrench(i) for i, s in enumerate(on) if not s]
+            self._dynamics_flags = flags
 
     def compute(self, model: RobotModel) -> InverseDynamicsResult:
         """Fill every record from the updated model, assemble, solve.
@@ -440,9 +563,12 @@ class InverseDynamicsFormulation:
         Raises:
             WbcError: a released wrench that no task holds (add a
                 :class:`~wbc.tasks.regularization.WrenchRegularization`).
-            ReferenceNotSet: an active task without a reference.
-            SolverError: the solver failed (InfeasibleProblem: no solution).
+            ReferenceNotSet: an active task (weight > 0) without a reference.
+            InfeasibleProblem: no solution found (the solver's status in the message; the
+                record is :attr:`last_solution`); the warm start is then dropped.
+            SolverError: the solver failed otherwise.
         """
+        t0 = time.perf_counter()
         assembler = self.assembler
         if self._released and not self._holds_released:
             raise WbcError(
@@ -451,8 +577,10 @@ class InverseDynamicsFormulation:
             )
         self.dynamics.update(model)
         for contact in self.contacts:
+            if not contact.in_stance:
+                continue  # a released cone's rows are free (±inf): no need to rotate them
             contact.cone.update(model)  # ground frame at the sole's yaw
-            if contact.in_stance and not contact.anchored:
+            if not contact.anchored:
                 # Anchor where the sole is at (re)contact, flat at its yaw (what the contact's
                 # kp pulls toward when > 0; the presets use kp = 0: with 100 the hard contact
                 # fought MuJoCo's compliant contact and exo12 fell).
@@ -460,29 +588,56 @@ class InverseDynamicsFormulation:
                 placement = pin.SE3(ground_frame_of_sole(model, contact.foot), position)
                 contact.task.set_reference(placement)
                 contact.anchored = True
-        for task in self.tasks:
-            task.update(model)
-        for contact in self.contacts:
-            if contact.hard:
+        # A task with weight 0 adds nothing (its rows are scaled by 0): it is not updated.
+        for task, weighted in zip(self.tasks, assembler.weighted_objectives(), strict=True):
+            if weighted:
+                task.update(model)
+        for contact in self._hard_contacts:
+            if contact.in_stance:
                 contact.task.update(model)
         # A released wrench must serve no task (the COP task sums every foot): only the tasks
         # that see released wrenches (the regularisation) keep its columns, and hold it at zero.
         for block in self._released:
             for task in self._wrench_tasks:
                 task.objective.A[:, block] = 0.0
+        t1 = time.perf_counter()
         if self.priority == "strict":
+            hierarchy = self._hierarchy
+            if hierarchy is None:  # pragma: no cover - made with the assembler
+                raise WbcError("internal: the strict levels' backends were not made")
             solution: Solution | HierarchySolution = solve_assembler_hierarchy(
-                assembler, self.solver, **STRICT_SETTINGS.get(self.solver, {})
+                assembler, self.solver, elimination=self._elimination, backends=hierarchy
             )
+            t3 = time.perf_counter()
+            solve = sum(s.solve_time + s.build_time for s in solution.levels if s is not None)
+            t2 = t3 - solve
+            self.last_solution = solution
         else:
-            solution = solve_qp(assembler.assemble(), self.solver, initvals=self._x)
-        self.last_solution = solution
-        self._x[:] = solution.x
+            elimination = self._elimination
+            problem = assembler.assemble() if elimination is None else elimination.assemble()
+            t2 = time.perf_counter()
+            backend = self._backend
+            if backend is None:  # pragma: no cover - made with the assembler
+                raise WbcError("internal: the QP's backend was not made")
+            solution = backend.solve(problem)
+            t3 = time.perf_counter()
+            if elimination is not None:  # x in the full layout (NaN when none was found)
+                x_full = elimination.expand(solution.x) if solution.found else self._x * np.nan
+                solution = replace(solution, x=x_full)
+            self.last_solution = solution
+            if not solution.found:
+                raise InfeasibleProblem(
+                    f"QP ({problem.n} variables, {problem.n_eq} equality, {problem.n_ineq} "
+                    f"inequality rows) not solved by {self.solver}: {solution.status}"
+                )
+        x = solution.x
+        self._x[:] = x
         layout = self.layout
         wrench_start = layout.wrench(0).start
         return InverseDynamicsResult(
-            tau=solution.x[layout.slice("tau")].copy(),
-            dv=solution.x[layout.slice("dv")].copy(),
-            wrench_feet_world=solution.x[wrench_start:].reshape(-1, 6).copy(),
+            tau=x[layout.slice("tau")].copy(),
+            dv=x[layout.slice("dv")].copy(),
+            wrench_feet_world=x[wrench_start:].reshape(-1, 6).copy(),
             solution=solution,
+            timings={"tasks": t1 - t0, "assemble": t2 - t1, "solve": t3 - t2},
         )

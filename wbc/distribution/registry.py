@@ -30,12 +30,16 @@ def make_strategy(
         config: the validated record (its ``strategy`` selects the class).
         model: the controller's robot model.
         q_ref: standing joint positions (nj,), controller order (the posture reference).
+
+    The failure policy's solver bounds (``config.failure.max_iter`` / ``time_limit``) go to
+    every solver call of the QP strategies.
     """
     if isinstance(config, AlphaSplitConfig):
         return AlphaSplit()
+    limits = {"max_iter": config.failure.max_iter, "time_limit": config.failure.time_limit}
     if isinstance(config, WrenchQpConfig):
         cone = config.constraints.contact_wrench_cone
-        return WrenchQp(model, solver=config.solver, cone=cone, tasks=config.tasks)
+        return WrenchQp(model, solver=config.solver, cone=cone, tasks=config.tasks, **limits)
     if isinstance(config, WbcQpConfig):
-        return build_wbc_qp(config, model, np.asarray(q_ref, dtype=float))
+        return build_wbc_qp(config, model, np.asarray(q_ref, dtype=float), **limits)
     raise WbcError(f"no strategy for {type(config).__name__}")  # pragma: no cover

@@ -7,7 +7,8 @@ A strategy gets the updated :class:`~wbc.model.robot_model.RobotModel`, the laye
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
@@ -28,11 +29,16 @@ class StrategyResult:
         wrench_feet_world: commanded contact wrench of each foot, (force, moment about the sole
             origin), world axes (2, 6) [N, N m]; zero for a swing foot.
         alpha: the leg shares actually applied (2,).
+        timings: where the strategy's time went [s] (``time.perf_counter``): the QP strategies
+            give ``tasks`` (task and constraint updates, references), ``assemble`` (the QP's
+            arrays) and ``solve`` (the solver backend's calls), ``wrench_qp`` also ``torques``
+            (the wrenches' inverse-dynamics map); empty when a strategy does not report them.
     """
 
     tau: np.ndarray
     wrench_feet_world: np.ndarray
     alpha: np.ndarray
+    timings: Mapping[str, float] = field(default_factory=dict)
 
 
 class Strategy(Protocol):

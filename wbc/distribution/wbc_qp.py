@@ -23,10 +23,18 @@ cone, torque limits, optionally joint-acceleration limits). :func:`build_wbc_qp`
 minimum normal force (:func:`~wbc.constraints.contact_wrench_cone.stance_min_force`); the
 layer's output sets the COM, COP and wrench references. More tasks can be added to
 :attr:`WbcQp.formulation` (``examples/custom_task.py``).
+
+The QP is solved on a persistent, warm-started solver backend per QP shape
+(:mod:`wbc.qp.backends`); ``max_iter`` / ``time_limit`` bound each solver call,
+:meth:`WbcQp.reset_warm_start` makes the next solve cold, and a QP with no accepted solution
+raises :class:`~wbc.exceptions.InfeasibleProblem` with the solver's status (the failure
+policy's to handle). ``formulation: reduced`` solves the same QP with τ eliminated
+(:mod:`wbc.distribution.formulation`).
 """
 
 from __future__ import annotations
 
+import time
 from typing import Literal
 
 import numpy as np
@@ -68,6 +76,9 @@ class WbcQp:
         wrench_regularization: its wrench regularisation (reference: the α-split of eq. 19).
         cone: the cones' record (``min_share``: the least share of the weight per stance foot in
             double support).
+        max_iter: if given, the iteration limit of each solver call (else the formulation's,
+            whose default is the solver's own).
+        time_limit: if given, the time limit of each solver call [s] (else the formulation's).
     """
 
     name = "wbc_qp"
@@ -80,12 +91,37 @@ class WbcQp:
         cop: CopTask,
         wrench_regularization: WrenchRegularization,
         cone: ConeParams,
+        max_iter: int | None = None,
+        time_limit: float | None = None,
     ) -> None:
         self.formulation = formulation
         self.com = com
         self.cop = cop
         self.wrench_regularization = wrench_regularization
         self.cone = cone
+        if max_iter is not None or time_limit is not None:
+            formulation.set_solver_limits(
+                max_iter=formulation.max_iter if max_iter is None else max_iter,
+                time_limit=formulation.time_limit if time_limit is None else time_limit,
+            )
+        n_feet = len(formulation.sole_frames)
+        self._gravity = np.zeros(3)
+        self._com_acceleration = np.zeros(3)
+        self._wrench_reference = np.zeros((n_feet, 6))
+
+    @property
+    def max_iter(self) -> int | None:
+        """Iteration limit of each solver call (None: the solver's own)."""
+        return self.formulation.max_iter
+
+    @property
+    def time_limit(self) -> float | None:
+        """Time limit of each solver call [s] (None: the solver's own)."""
+        return self.formulation.time_limit
+
+    def reset_warm_start(self) -> None:
+        """Forget the solvers' warm starts: the next :meth:`compute` solves cold (a retry)."""
+        self.formulation.reset_warm_start()
 
     @property
     def priority(self) -> Literal["weighted", "strict"]:
@@ -123,35 +159,65 @@ class WbcQp:
 
         with g the layer's gravity (:math:`\\omega_0^2 = g / z_{com}`) and :math:`\\alpha_i = 0`
         for a swing foot.
+
+        Raises:
+            InfeasibleProblem: the QP has no accepted solution (the solver's status in the
+                message); SolverError: the solver failed otherwise.
         """
+        t0 = time.perf_counter()
         g = balance.omega0**2 * float(balance.com[2])  # the layer's g: ω0² = g / z
         weight = model.mass * balance.omega0**2 * float(balance.com[2])  # m g, as update_cones
         f_min = stance_min_force(self.cone, weight, contacts)
         formulation = self.formulation
         formulation.set_stance(contacts.stance, swing=contacts.swing, min_normal_force=f_min)
-        gravity = np.array([0.0, 0.0, -g])
-        self.com.set_reference(acceleration=balance.w_act[:3] / model.mass + gravity)
+        gravity, acceleration = self._gravity, self._com_acceleration
+        gravity[2] = -g
+        w_act = balance.w_act
+        np.divide(w_act[:3], model.mass, out=acceleration)
+        acceleration += gravity
+        self.com.set_reference(acceleration=acceleration)
         self.cop.set_reference(balance.cop_d)
         alpha = np.where(contacts.stance, balance.alpha, 0.0)
-        reference = np.zeros((len(contacts.stance), 6))
-        reference[:, :3] = alpha[:, None] * balance.w_act[None, :3]
+        reference = self._wrench_reference
+        np.multiply(alpha[:, None], w_act[None, :3], out=reference[:, :3])
         self.wrench_regularization.set_reference(reference)
+        glue = time.perf_counter() - t0
         result = formulation.compute(model)
         wrenches = result.wrench_feet_world
         applied = vertical_shares(wrenches, alpha)
-        return StrategyResult(tau=result.tau, wrench_feet_world=wrenches, alpha=applied)
+        timings = dict(result.timings)
+        timings["tasks"] = timings.get("tasks", 0.0) + glue
+        return StrategyResult(
+            tau=result.tau, wrench_feet_world=wrenches, alpha=applied, timings=timings
+        )
 
 
-def build_wbc_qp(config: WbcQpConfig, model: RobotModel, q_ref: np.ndarray) -> WbcQp:
+def build_wbc_qp(
+    config: WbcQpConfig,
+    model: RobotModel,
+    q_ref: np.ndarray,
+    *,
+    max_iter: int | None = None,
+    time_limit: float | None = None,
+) -> WbcQp:
     """The ``wbc_qp`` strategy of a validated record (every field of the YAML stack used).
 
     Args:
         config: the ``balance`` controller record with ``strategy: wbc_qp``.
         model: the controller's robot model.
         q_ref: standing joint positions (nj,) [rad], controller order: the posture reference.
+        max_iter: iteration limit of each solver call (None: the solver's own).
+        time_limit: time limit of each solver call [s] (None: the solver's own).
     """
     tasks, constraints = config.tasks, config.constraints
-    formulation = InverseDynamicsFormulation(model, solver=config.solver, priority=config.priority)
+    formulation = InverseDynamicsFormulation(
+        model,
+        solver=config.solver,
+        priority=config.priority,
+        form=config.formulation,
+        max_iter=max_iter,
+        time_limit=time_limit,
+    )
     layout = formulation.layout
     # Objective order (matters only for rounding): the tasks, the feet, the regularisations.
     com = formulation.add_task(ComTask(layout, **tasks.com.model_dump()))

@@ -35,10 +35,19 @@ Torques: the same exact inverse-dynamics map as ``alpha_split``
 (:func:`~wbc.distribution.contact_dynamics.torques_for_contact_wrenches`), then limited to the
 motors' torque limits (a map, not a QP over τ: the limits are enforced by clipping, counted in
 :attr:`WrenchQp.clipped_ticks`).
+
+The QP keeps its shape across contact phases and is solved on one persistent, warm-started
+solver backend (:func:`~wbc.qp.backends.make_backend`, bounded by ``max_iter`` /
+``time_limit``; :meth:`WrenchQp.reset_warm_start` makes the next solve cold; ProxQP, for now,
+through the stateless backend: see :meth:`WrenchQp._make_backend`); a QP with no accepted
+solution raises :class:`~wbc.exceptions.InfeasibleProblem` with the solver's status.
+Each tick the transport blocks :math:`G_i` are rewritten in place (only their
+:math:`[o_i - c]_\\times` entries change while a foot stays in stance).
 """
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -51,11 +60,13 @@ from wbc.constraints.contact_wrench_cone import make_cones, update_cones
 from wbc.distribution.contact_dynamics import torques_for_contact_wrenches
 from wbc.distribution.foot_motion import desired_foot_accelerations
 from wbc.distribution.strategy import StrategyResult
+from wbc.exceptions import InfeasibleProblem
 from wbc.model.robot_model import RobotModel
+from wbc.qp.backends import QpBackend, QpsolversBackend, make_backend
 from wbc.qp.layout import VariableLayout
 from wbc.qp.problem import QpAssembler
 from wbc.qp.records import Objective
-from wbc.qp.solve import Solution, resolve_solver, solve_qp
+from wbc.qp.solve import Solution, resolve_solver
 from wbc.tasks.foot_acceleration import FootGains
 
 __all__ = [
@@ -98,6 +109,8 @@ class WrenchQp:
             :math:`\\lVert x - x_\\alpha \\rVert^2`.
         torque_scale: fraction of the model's torque limits the output is clipped to.
         swing_gains, hold_gains: sole acceleration gains (as ``alpha_split``).
+        max_iter: iteration limit of each solver call (None: the solver's own).
+        time_limit: time limit of each solver call [s] (None: the solver's own).
     """
 
     model: RobotModel
@@ -110,6 +123,8 @@ class WrenchQp:
         default_factory=lambda: FootGains(kp=100.0, kd=20.0, kp_rot=100.0, kd_rot=20.0)
     )
     name: str = "wrench_qp"
+    max_iter: int | None = None
+    time_limit: float | None = None
 
     def __post_init__(self) -> None:
         self.solver = resolve_solver(self.solver)
@@ -127,37 +142,92 @@ class WrenchQp:
             self.layout,
             objectives=[self.wrench, self.alpha, self.reg],
             inequalities=[c.inequality for c in self.cones],
+            shared_rows=True,  # the cones' rows are the problem's: no copies
         )
         self.limits = self.torque_scale * self.model.robot.torque_limits()
         self.last_solution: Solution | None = None
         self.clipped_ticks = 0
-        self._x = np.zeros(n)
+        self._x = np.zeros(n)  # the last accepted solution
+        self.backend = self._make_backend()
+        # The transport block G_i of a stance foot: I on the diagonal (written at touchdown),
+        # [o_i - c]x below it (each tick). Entries of the skew block, (row, col) in G_i:
+        self._skew = (np.array([3, 3, 4, 4, 5, 5]), np.array([1, 2, 0, 2, 0, 1]))
+        self._skew_of = np.array([2, 1, 2, 0, 1, 0])  # r's entry of each
+        self._skew_sign = np.array([-1.0, 1.0, 1.0, -1.0, -1.0, 1.0])
+        self._in_total = [False] * n_feet  # whose G_i is in the wrench rows now
+        self._r = np.zeros(3)
+        self._reg_forces = self.reg.b.reshape(n_feet, 6)[:, :3]  # (n_feet, 3) view
+
+    def _make_backend(self) -> QpBackend:
+        problem = self.assembler.problem
+        if self.solver != "proxqp":
+            return make_backend(
+                self.solver, problem, max_iter=self.max_iter, time_limit=self.time_limit
+            )
+        # ProxQP's persistent workspace (wbc.qp.backends) is made with box constraints; on this
+        # QP, which has no variable bounds, they took its warm-started solves from ~8 to ~190
+        # iterations a tick through a push, and to 1e5-1e6 iterations (seconds a tick) after
+        # the paper's third push. Until that backend leaves the box out of a bound-free QP,
+        # ProxQP runs here through the stateless backend: a fresh workspace each tick (no box),
+        # warm-started from the last solution, with the same Solution and residual checks.
+        settings = {} if self.max_iter is None else {"max_iter": self.max_iter}
+        return QpsolversBackend(
+            "proxqp", problem, settings=settings, max_iter=self.max_iter, time_limit=self.time_limit
+        )
+
+    def reset_warm_start(self) -> None:
+        """Forget the solver's warm start: the next :meth:`compute` solves cold (a retry)."""
+        self.backend.reset()
 
     def compute(
         self, model: RobotModel, balance: BalanceOutput, contacts: ContactPlan
     ) -> StrategyResult:
-        """Joint torques (see module docstring)."""
+        """Joint torques (see module docstring).
+
+        Raises:
+            InfeasibleProblem: the QP has no accepted solution (the solver's status in the
+                message; the record is :attr:`last_solution`).
+        """
+        t0 = time.perf_counter()
         com = model.com
         update_cones(self.cones, self.cone, model, balance, contacts)
+        A = self.wrench.A
+        rows, cols = self._skew
+        r = self._r
         for i, on in enumerate(contacts.stance):
             block = self.layout.wrench(i)
-            origin = model.sole_placements_world[i].translation
             if on:
-                self.wrench.A[:, block] = wrench_about_point_matrix(origin, com)
-            else:  # out of the total: the regularisation holds it at exactly zero
-                self.wrench.A[:, block] = 0.0
-        self.wrench.b[:] = balance.w_act
+                G = A[:, block]  # (6, 6) view
+                if not self._in_total[i]:
+                    G[:] = np.eye(6)
+                    self._in_total[i] = True
+                np.subtract(model.sole_placements_world[i].translation, com, out=r)
+                G[rows, cols] = r[self._skew_of] * self._skew_sign  # [o_i - c]x
+            elif self._in_total[i]:  # out of the total: the regularisation holds it at 0
+                A[:, block] = 0.0
+                self._in_total[i] = False
+        w_act = balance.w_act
+        self.wrench.b[:] = w_act
         alpha = np.where(contacts.stance, balance.alpha, 0.0)
-        for i, a in enumerate(alpha):
-            self.reg.b[self.layout.wrench(i)][:3] = a * balance.w_act[:3]
+        np.multiply(alpha[:, None], w_act[None, :3], out=self._reg_forces)
         row = self.alpha.A[0]
         row[:] = 0.0
         if all(contacts.stance):
             # f_z0 - α0 (f_z0 + f_z1) = (1 - α0) f_z0 - α0 f_z1
-            row[self.layout.wrench(0).start + 2] = 1.0 - alpha[0]
-            row[self.layout.wrench(1).start + 2] = -alpha[0]
-        solution = solve_qp(self.assembler.assemble(), self.solver, initvals=self._x)
+            a0 = float(alpha[0])
+            row[self.layout.wrench(0).start + 2] = 1.0 - a0
+            row[self.layout.wrench(1).start + 2] = -a0
+        t1 = time.perf_counter()
+        problem = self.assembler.assemble()
+        t2 = time.perf_counter()
+        solution = self.backend.solve(problem)
+        t3 = time.perf_counter()
         self.last_solution = solution
+        if not solution.found:
+            raise InfeasibleProblem(
+                f"QP ({problem.n} variables, {problem.n_eq} equality, {problem.n_ineq} "
+                f"inequality rows) not solved by {self.solver}: {solution.status}"
+            )
         self._x[:] = solution.x
         wrenches = solution.x.reshape(-1, 6).copy()
         accelerations = desired_foot_accelerations(
@@ -168,4 +238,8 @@ class WrenchQp:
         if np.any(clipped != tau):
             self.clipped_ticks += 1
         applied = vertical_shares(wrenches, alpha)
-        return StrategyResult(tau=clipped, wrench_feet_world=wrenches, alpha=applied)
+        t4 = time.perf_counter()
+        timings = {"tasks": t1 - t0, "assemble": t2 - t1, "solve": t3 - t2, "torques": t4 - t3}
+        return StrategyResult(
+            tau=clipped, wrench_feet_world=wrenches, alpha=applied, timings=timings
+        )

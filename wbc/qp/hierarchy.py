@@ -36,23 +36,32 @@ Hessian definite and picks, among level k's optima, the one nearest the previous
 solution (freedom left after the last level is resolved the same way). Without active
 inequalities coupling those directions with the ones level k sees, level k's optimum is exact;
 with them, its cost may exceed the optimum by O(ε).
+
+Per tick: :func:`solve_assembler_hierarchy` reads an assembler's stacked rows (no re-stacking
+of the records; optionally the QP after an :class:`~wbc.qp.problem.Elimination` of variables)
+and, given a :class:`HierarchyBackends`, solves each level's reduced QP on a persistent
+backend (:func:`~wbc.qp.backends.make_backend`, one per level and reduced shape, warm-started
+from the last tick: for an active-set solver the warm start is the set of active constraint
+rows, which does not depend on the null-space basis).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
 from wbc.exceptions import InfeasibleProblem, WbcError
+from wbc.qp.backends import QpBackend, QpsolversBackend, make_backend
 from wbc.qp.layout import VariableLayout
-from wbc.qp.problem import QpAssembler, QpProblem
+from wbc.qp.problem import Elimination, QpAssembler, QpProblem
 from wbc.qp.records import Equality, Inequality, Objective
 from wbc.qp.solve import Solution, resolve_solver, solve_qp
 
 __all__ = [
+    "HierarchyBackends",
     "HierarchySolution",
     "group_by_priority",
     "null_space",
@@ -83,6 +92,85 @@ class HierarchySolution:
     solver: str
     solve_time: float
     primal_residual: float
+
+
+class HierarchyBackends:
+    """Persistent solver backends for the levels' reduced QPs, one per (level, shape).
+
+    A level's reduced QP has :math:`r` variables (the free dimension left by the levels above,
+    which changes with the contact phase) and the constraint rows plus the variable bounds as
+    inequality rows; each (level, r, rows) gets its own :class:`~wbc.qp.backends.QpBackend`,
+    created at its first use and warm-started from then on.
+
+    Args:
+        solver: a qpsolvers name or alias.
+        max_iter: iteration limit per solver call (None: the solver's own).
+        time_limit: time limit per solver call [s] (None: the solver's own).
+        accept_dual_tol: largest relative dual residual accepted [-].
+        **settings: the solver's own settings (e.g. ProxQP's ``eps_abs``).
+    """
+
+    def __init__(
+        self,
+        solver: str,
+        *,
+        max_iter: int | None = None,
+        time_limit: float | None = None,
+        accept_dual_tol: float = 1e-6,
+        **settings: Any,
+    ) -> None:
+        self.solver = resolve_solver(solver)
+        self.max_iter = max_iter
+        self.time_limit = time_limit
+        self.accept_dual_tol = accept_dual_tol
+        self.settings = dict(settings)
+        #: Whether the levels start from the last tick's solution. Not for ProxQP: its warm
+        #: start is a primal point, in a null-space basis that changes from tick to tick (an
+        #: active-set solver's warm start is the active rows, which do not depend on it).
+        self.warm_start = self.solver != "proxqp"
+        self._workspaces: dict[tuple[int, int, int], tuple[QpProblem, QpBackend]] = {}
+
+    def workspace(
+        self, level: int, n: int, n_ineq: int, primal_tol: float
+    ) -> tuple[QpProblem, QpBackend]:
+        """The reduced problem's arrays and its backend for (level, n, n_ineq), made once."""
+        key = (level, n, n_ineq)
+        entry = self._workspaces.get(key)
+        if entry is None:
+            problem = QpProblem.zeros(n, 0, n_ineq)
+            common: dict[str, Any] = {
+                "max_iter": self.max_iter,
+                "time_limit": self.time_limit,
+                "accept_primal_tol": primal_tol,
+                "accept_dual_tol": self.accept_dual_tol,
+            }
+            if self.solver == "proxqp":
+                # A level's QP has no variable bounds (they are rows). ProxQP's persistent
+                # workspace (wbc.qp.backends) is made with box constraints, which on bound-free
+                # QPs slowed its warm-started solves by 20x and, on some ticks, to 1e5
+                # iterations (80 ms); until it leaves the box out, the stateless backend (a
+                # fresh workspace per tick) is used, cold (see warm_start).
+                settings = dict(self.settings)
+                if self.max_iter is not None:
+                    settings["max_iter"] = self.max_iter
+                backend: QpBackend = QpsolversBackend(
+                    "proxqp", problem, settings=settings, **common
+                )
+            else:
+                backend = make_backend(self.solver, problem, **common, **self.settings)
+            entry = (problem, backend)
+            self._workspaces[key] = entry
+        return entry
+
+    @property
+    def backends(self) -> list[QpBackend]:
+        """Every backend made so far."""
+        return [backend for _, backend in self._workspaces.values()]
+
+    def reset(self) -> None:
+        """Forget every warm start: the next solve of each level starts cold."""
+        for backend in self.backends:
+            backend.reset()
 
 
 def group_by_priority(objectives: Sequence[Objective]) -> list[list[Objective]]:
@@ -141,6 +229,7 @@ def solve_hierarchy(
     regularization: float = 1e-9,
     rank_tol: float = 1e-9,
     primal_tol: float = 1e-6,
+    backends: HierarchyBackends | None = None,
     **settings: Any,
 ) -> HierarchySolution:
     """Solve objectives in strict priority order (``levels[0]`` most important).
@@ -158,6 +247,9 @@ def solve_hierarchy(
             see [cost units / x²], > 0.
         rank_tol: relative rank tolerance of the null-space bases [-].
         primal_tol: accepted constraint violation [units of the rows].
+        backends: persistent backends for the levels' QPs (their solver and settings are used:
+            ``solver`` and ``settings`` are then ignored), or None: one
+            :func:`~wbc.qp.solve.solve_qp` call per level.
         **settings: forwarded to the solver.
 
     Returns:
@@ -169,42 +261,82 @@ def solve_hierarchy(
         WbcError: malformed records or no level.
     """
     n = layout.size if isinstance(layout, VariableLayout) else int(layout)
-    name = resolve_solver(solver)
+    if not levels:
+        raise WbcError("solve_hierarchy needs at least one level of objectives")
+    stacked = [_stack_level(objectives, n) for objectives in levels]
+    E = np.vstack([eq.A for eq in equalities]) if equalities else np.zeros((0, n))  # (me, n)
+    e = np.concatenate([eq.b for eq in equalities]) if equalities else np.zeros(0)
+    C = np.vstack([i.C for i in inequalities]) if inequalities else np.zeros((0, n))
+    l = np.concatenate([i.l for i in inequalities]) if inequalities else np.zeros(0)  # noqa: E741
+    u = np.concatenate([i.u for i in inequalities]) if inequalities else np.zeros(0)
+    return _solve_levels(
+        n,
+        stacked,
+        E,
+        e,
+        C,
+        l,
+        u,
+        np.full(n, -np.inf) if lb is None else lb,
+        np.full(n, np.inf) if ub is None else ub,
+        solver,
+        regularization=regularization,
+        rank_tol=rank_tol,
+        primal_tol=primal_tol,
+        backends=backends,
+        settings=settings,
+    )
+
+
+def _solve_levels(
+    n: int,
+    levels: Sequence[tuple[np.ndarray, np.ndarray]],
+    E: np.ndarray,
+    e: np.ndarray,
+    C: np.ndarray,
+    l: np.ndarray,  # noqa: E741
+    u: np.ndarray,
+    lb: np.ndarray,
+    ub: np.ndarray,
+    solver: str,
+    *,
+    regularization: float,
+    rank_tol: float,
+    primal_tol: float,
+    backends: HierarchyBackends | None,
+    settings: dict[str, Any],
+) -> HierarchySolution:
+    """The hierarchy on stacked arrays: per level :math:`(\\bar A_k, \\bar b_k)`, the equality
+    stack (E, e), the inequality stack (C, l, u) and the bounds (see the module docstring)."""
+    name = backends.solver if backends is not None else resolve_solver(solver)
     if not levels:
         raise WbcError("solve_hierarchy needs at least one level of objectives")
     if regularization <= 0.0:
         raise WbcError(f"regularization must be > 0, got {regularization}")
 
     # Equalities: x = x_bar + N z spans every solution of E x = e.
-    if equalities:
-        E = np.vstack([eq.A for eq in equalities])  # (me, n)
-        e = np.concatenate([eq.b for eq in equalities])
+    if E.shape[0]:
         x_bar = np.linalg.lstsq(E, e, rcond=None)[0]
         gap = float(np.max(np.abs(E @ x_bar - e)))
         if gap > primal_tol:
             raise InfeasibleProblem(f"the equality rows are inconsistent (residual {gap:.3g})")
         N = null_space(E, rank_tol, np.linalg.norm(E))
     else:
-        E, e = np.zeros((0, n)), np.zeros(0)
         x_bar, N = np.zeros(n), np.eye(n)
 
     # Inequalities and bounds as one two-sided stack [C; I].
-    C_full = np.vstack([*(ineq.C for ineq in inequalities), np.eye(n)])  # (mi + n, n)
-    l_full = np.concatenate(
-        [*(ineq.l for ineq in inequalities), np.full(n, -np.inf) if lb is None else lb]
-    )
-    u_full = np.concatenate(
-        [*(ineq.u for ineq in inequalities), np.full(n, np.inf) if ub is None else ub]
-    )
+    C_full = np.vstack([C, np.eye(n)])  # (mi + n, n)
+    l_full = np.concatenate([l, lb])
+    u_full = np.concatenate([u, ub])
     if C_full.shape != (l_full.size, n) or u_full.shape != l_full.shape:
         raise WbcError("inequality or bound shapes do not match the number of variables")
     C_norms = np.linalg.norm(C_full, axis=1)
+    m_in = C_full.shape[0]
 
     solutions: list[Solution | None] = []
     free_dims: list[int] = []
     solve_time = 0.0
-    for objectives in levels:
-        A_bar, b_bar = _stack_level(objectives, n)
+    for k, (A_bar, b_bar) in enumerate(levels):
         r = N.shape[1]
         free_dims.append(r)
         if r == 0 or A_bar.shape[0] == 0:
@@ -212,20 +344,28 @@ def solve_hierarchy(
             continue
         M = A_bar @ N  # (m_k, r)
         N_M = null_space(M, rank_tol, np.linalg.norm(A_bar))  # (r, r - rank)
-        reduced = QpProblem.zeros(r, 0, C_full.shape[0])
+        if backends is None:
+            reduced, backend = QpProblem.zeros(r, 0, m_in), None
+        else:
+            reduced, backend = backends.workspace(k, r, m_in, primal_tol)
         np.dot(M.T, M, out=reduced.H)
         reduced.H += regularization * (N_M @ N_M.T)  # damp only what level k does not see
-        reduced.g[:] = -M.T @ (b_bar - A_bar @ x_bar)
+        np.dot(M.T, b_bar - A_bar @ x_bar, out=reduced.g)
+        np.negative(reduced.g, out=reduced.g)
         CN = C_full @ N  # (mi + n, r)
-        # Rows the free space no longer moves: make them exactly zero, so that solve_qp checks
+        # Rows the free space no longer moves: make them exactly zero, so that the solve checks
         # l <= C x_bar <= u to tolerance instead of handing a solver a ~1e-17 row.
         tiny = np.linalg.norm(CN, axis=1) <= rank_tol * C_norms
         CN[tiny] = 0.0
         reduced.C[:] = CN
         Cx = C_full @ x_bar
-        reduced.l[:] = l_full - Cx
-        reduced.u[:] = u_full - Cx
-        sol = solve_qp(reduced, name, primal_tol=primal_tol, **settings)
+        np.subtract(l_full, Cx, out=reduced.l)
+        np.subtract(u_full, Cx, out=reduced.u)
+        if backend is None:
+            sol = solve_qp(reduced, name, primal_tol=primal_tol, **settings)
+        else:
+            warm = backends is not None and backends.warm_start
+            sol = backend.solve(reduced, warm_start=warm, raise_on_failure=True)
         solutions.append(sol)
         solve_time += sol.solve_time
         x_bar = x_bar + N @ sol.x
@@ -242,10 +382,13 @@ def solve_hierarchy(
             f"strict hierarchy ({len(levels)} levels, {name}) ends with a constraint violation "
             f"of {residual:.3g} > {primal_tol:g}"
         )
-    costs = tuple(sum(o.cost(x) for o in objectives) for objectives in levels)
+    costs = []
+    for A_bar, b_bar in levels:
+        r_k = A_bar @ x - b_bar
+        costs.append(0.5 * float(r_k @ r_k))
     return HierarchySolution(
         x=x,
-        level_costs=costs,
+        level_costs=tuple(costs),
         levels=tuple(solutions),
         free_dims=tuple(free_dims),
         solver=name,
@@ -255,26 +398,66 @@ def solve_hierarchy(
 
 
 def solve_assembler_hierarchy(
-    assembler: QpAssembler, solver: str = "daqp", **options: Any
+    assembler: QpAssembler,
+    solver: str = "daqp",
+    *,
+    elimination: Elimination | None = None,
+    backends: HierarchyBackends | None = None,
+    **options: Any,
 ) -> HierarchySolution:
     """:func:`solve_hierarchy` on an assembler's records, levels from ``Objective.priority``.
 
-    Uses the assembler's objectives grouped by :func:`group_by_priority`, its equalities,
+    Reads the assembler's stacked rows (:meth:`~wbc.qp.problem.QpAssembler.refresh`: the
+    objectives grouped by :meth:`~wbc.qp.problem.QpAssembler.priority_levels`, its equalities,
     inequalities and current bounds :attr:`~wbc.qp.problem.QpAssembler.lb` /
-    :attr:`~wbc.qp.problem.QpAssembler.ub`; the assembler's own ``regularization`` is not used.
+    :attr:`~wbc.qp.problem.QpAssembler.ub`); the assembler's own ``regularization`` is not used.
 
     Args:
         assembler: the weighted QP's assembler.
         solver: any name :func:`~wbc.qp.solve.solve_qp` accepts.
+        elimination: solve the levels on the QP after this elimination of variables (built on
+            ``assembler``); the returned x is then the full one, the level costs and residuals
+            those of the reduced QPs (the same costs).
+        backends: persistent backends for the levels' QPs (see :func:`solve_hierarchy`).
         **options: keyword arguments of :func:`solve_hierarchy` (``regularization``, ...).
     """
-    return solve_hierarchy(
-        assembler.n,
-        group_by_priority(assembler.objectives),
-        assembler.equalities,
-        assembler.inequalities,
-        assembler.lb,
-        assembler.ub,
+    regularization = options.pop("regularization", 1e-9)
+    rank_tol = options.pop("rank_tol", 1e-9)
+    primal_tol = options.pop("primal_tol", 1e-6)
+    if elimination is None:
+        assembler.refresh(constraints=False)
+        A_bar, b_bar = assembler.stacked_objective
+        levels = [(A_bar[rows], b_bar[rows]) for _, rows in assembler.priority_levels()]
+        E, e, C, l, u = assembler.stacked_constraints  # noqa: E741
+        lb, ub = assembler.lb, assembler.ub
+    else:
+        if elimination.assembler is not assembler:
+            raise WbcError("the elimination was built on another assembler")
+        p = elimination.assemble()
+        A_bar, b_bar = assembler.stacked_objective
+        T, t = elimination.transform
+        levels = []
+        for _, rows in assembler.priority_levels():
+            A_k = A_bar[rows]
+            levels.append((A_k @ T, b_bar[rows] - A_k @ t))
+        E, e, C, l, u, lb, ub = p.A, p.b, p.C, p.l, p.u, p.lb, p.ub  # noqa: E741
+    result = _solve_levels(
+        E.shape[1],
+        levels,
+        E,
+        e,
+        C,
+        l,
+        u,
+        lb,
+        ub,
         solver,
-        **options,
+        regularization=regularization,
+        rank_tol=rank_tol,
+        primal_tol=primal_tol,
+        backends=backends,
+        settings=options,
     )
+    if elimination is None:
+        return result
+    return replace(result, x=elimination.expand(result.x))

@@ -19,6 +19,12 @@ records' current arrays without allocating anything large:
 computed as a single product of the stacked, row-scaled objective matrix
 :math:`\\bar A = [\\sqrt{W_k} A_k]_k` with itself, :math:`H = \\bar A^T \\bar A`.
 Priorities are ignored here (a weighted QP); see :mod:`wbc.qp.hierarchy` for strict ones.
+
+Per tick, the cost is a few NumPy calls whatever the number of records: the records' arrays
+are views of the assembler's stacks (the records are filled in place, the stacks need no
+copying), and the problem's own checks run on its rows in one stack.
+:class:`Elimination` gives the same QP with the variables that equality rows define
+(:math:`A_{R,E} = -I`, e.g. τ through the actuated rows of the dynamics) eliminated.
 """
 
 from __future__ import annotations
@@ -32,7 +38,7 @@ from wbc.exceptions import WbcError
 from wbc.qp.layout import VariableLayout
 from wbc.qp.records import Equality, Inequality, Objective
 
-__all__ = ["QpAssembler", "QpProblem", "Residuals"]
+__all__ = ["Elimination", "QpAssembler", "QpProblem", "Residuals", "index_run"]
 
 
 def _unique_names(names: Sequence[str]) -> list[str]:
@@ -69,6 +75,12 @@ class QpProblem:
         u: inequality upper bound (mi,), ``+inf`` for a free side.
         lb: variable lower bound (n,), ``-inf`` where free.
         ub: variable upper bound (n,), ``+inf`` where free.
+
+    A problem made by :meth:`zeros` keeps its rows in one stack, :math:`K = [A; C; I]` with
+    the sides :math:`[b; l; lb]` and :math:`[b; u; ub]` (A, C, b, l, u, lb, ub are views of
+    them), so that the checks a solver backend runs every tick (:meth:`primal_residual`,
+    :meth:`zero_rows`, :meth:`trivial_infeasibility`) take one NumPy call where they would
+    take three; a problem built from separate arrays gives the same answers.
     """
 
     H: np.ndarray
@@ -81,6 +93,9 @@ class QpProblem:
     lb: np.ndarray
     ub: np.ndarray
 
+    def __post_init__(self) -> None:
+        self._stack: _Stack | None = None
+
     @classmethod
     def zeros(cls, n: int, n_eq: int = 0, n_ineq: int = 0) -> QpProblem:
         """A problem of n variables, ``n_eq`` equality and ``n_ineq`` inequality rows.
@@ -89,17 +104,43 @@ class QpProblem:
         """
         if n <= 0 or n_eq < 0 or n_ineq < 0:
             raise WbcError(f"invalid QP size n={n}, n_eq={n_eq}, n_ineq={n_ineq}")
-        return cls(
+        m = n_eq + n_ineq
+        K = np.zeros((m + n, n))  # (me + mi + n, n): [A; C; I]
+        K[m:] = np.eye(n)
+        lower = np.full(m + n, -np.inf)  # [b; l; lb]
+        upper = np.full(m + n, np.inf)  # [b; u; ub]
+        lower[:n_eq] = upper[:n_eq] = 0.0
+        problem = cls(
             H=np.zeros((n, n)),
             g=np.zeros(n),
-            A=np.zeros((n_eq, n)),
-            b=np.zeros(n_eq),
-            C=np.zeros((n_ineq, n)),
-            l=np.full(n_ineq, -np.inf),
-            u=np.full(n_ineq, np.inf),
-            lb=np.full(n, -np.inf),
-            ub=np.full(n, np.inf),
+            A=K[:n_eq],
+            b=lower[:n_eq],
+            C=K[n_eq:m],
+            l=lower[n_eq:m],
+            u=upper[n_eq:m],
+            lb=lower[m:],
+            ub=upper[m:],
         )
+        problem._stack = _Stack(K, lower, upper, problem)
+        return problem
+
+    def _stacked(self) -> _Stack | None:
+        """The row stack, if every field is still its view (fields may be reassigned)."""
+        stack = self._stack
+        if stack is None:
+            return None
+        A, b, C, l, u, lb, ub = stack.views  # noqa: E741
+        if (
+            self.A is A
+            and self.b is b
+            and self.C is C
+            and self.l is l
+            and self.u is u
+            and self.lb is lb
+            and self.ub is ub
+        ):
+            return stack
+        return None
 
     @property
     def n(self) -> int:
@@ -137,9 +178,16 @@ class QpProblem:
 
     def primal_residual(self, x: np.ndarray) -> float:
         """Largest equality, inequality or bound violation of x."""
-        return max(
-            self.equality_violation(x), self.inequality_violation(x), self.bound_violation(x)
-        )
+        stack = self._stacked()
+        if stack is None:
+            return max(
+                self.equality_violation(x), self.inequality_violation(x), self.bound_violation(x)
+            )
+        # [Ax; Cx; x] against [b; l; lb] and [b; u; ub]: |Ax - b| = max(b - Ax, Ax - b)
+        y = stack.K @ x
+        upper = stack.upper
+        upper[: self.b.shape[0]] = self.b
+        return float(np.maximum(stack.lower - y, y - upper).max(initial=0.0))
 
     def copy(self) -> QpProblem:
         """A deep copy (own arrays), e.g. to record a tick's problem."""
@@ -157,7 +205,12 @@ class QpProblem:
 
     def zero_rows(self) -> tuple[np.ndarray, np.ndarray]:
         """Masks of the all-zero (relaxed) rows: equality rows (me,) and inequality rows (mi,)."""
-        return ~self.A.any(axis=1), ~self.C.any(axis=1)
+        stack = self._stacked()
+        if stack is None:
+            return ~self.A.any(axis=1), ~self.C.any(axis=1)
+        me = self.b.shape[0]
+        zero = ~stack.rows.any(axis=1)
+        return zero[:me], zero[me:]
 
     def trivial_infeasibility(
         self,
@@ -181,6 +234,13 @@ class QpProblem:
         """
         if zero_eq is None or zero_in is None:
             zero_eq, zero_in = self.zero_rows()
+        stack = self._stacked()
+        if stack is not None:  # one test each for the crossed sides and the zero rows
+            me = self.b.shape[0]
+            if not np.count_nonzero(stack.lower[me:] > stack.upper[me:]) and not (
+                np.count_nonzero(zero_eq) + np.count_nonzero(zero_in)
+            ):
+                return None
         # np.count_nonzero rather than ndarray.any: 0.5 µs instead of 1.7 µs a call here.
         if np.count_nonzero(zero_eq):
             bad = zero_eq & (np.abs(self.b) > tol)
@@ -211,6 +271,18 @@ class QpProblem:
         for name in ("l", "u", "lb", "ub"):
             if np.any(np.isnan(getattr(self, name))):
                 raise WbcError(f"QP array {name} holds NaN")
+
+
+class _Stack:
+    """A :meth:`QpProblem.zeros` problem's rows in one array, and the views its fields are."""
+
+    def __init__(
+        self, K: np.ndarray, lower: np.ndarray, upper: np.ndarray, problem: QpProblem
+    ) -> None:
+        self.K, self.lower, self.upper = K, lower, upper  # [A; C; I], [b; l; lb], [b; u; ub]
+        self.rows = K[: problem.A.shape[0] + problem.C.shape[0]]  # [A; C]
+        p = problem
+        self.views = (p.A, p.b, p.C, p.l, p.u, p.lb, p.ub)
 
 
 @dataclass(frozen=True)
@@ -250,10 +322,15 @@ class Residuals:
 class QpAssembler:
     """Builds one fixed-size :class:`QpProblem` from records and refills it in place each tick.
 
-    The record lists and their row counts are fixed at construction. Each tick the callers fill
-    their records' arrays (and the bounds), then :meth:`assemble` copies and combines them into
-    :attr:`problem`. The record arrays may be replaced by new arrays of the same shape between
-    ticks: they are read afresh at every :meth:`assemble`.
+    The record lists and their row counts are fixed at construction. The assembler keeps one
+    stacked array per kind of row (objective rows, equality rows, inequality rows) and **adopts**
+    the records: each record's arrays (``A``, ``b``, ``weight``; ``C``, ``l``, ``u``) become
+    views of its rows of those stacks, values kept, so that a record filled in place fills the
+    stack and :meth:`assemble` combines a few whole arrays instead of copying every record.
+    Fill the records through their attributes each tick (``obj.A[:, s] = ...``); an array taken
+    from a record *before* the assembler was built is no longer the record's. A record array
+    may still be replaced by a new array of the same shape between ticks: :meth:`assemble`
+    notices it, copies its values into the stack and adopts it again.
 
     Bounds: :attr:`lb` and :attr:`ub` (n,) belong to the assembler (``±inf`` by default, or the
     arrays passed in, kept by reference); callers write into them, e.g.
@@ -269,6 +346,9 @@ class QpAssembler:
         ub: variable upper bound (n,) kept by reference, or None for ``+inf``.
         regularization: ε added to the diagonal of H [cost units / x²], ≥ 0; a small value
             (1e-9 … 1e-6) makes H positive definite, which quadprog requires.
+        shared_rows: the equality and inequality records adopt views of :attr:`problem`'s own
+            A, b, C, l, u (no copy at :meth:`assemble`); :meth:`check` then reads the records'
+            current rows (refilled for the next tick, they are no longer what was solved).
 
     Raises:
         WbcError: on a record whose arrays do not match n or its own row count.
@@ -283,6 +363,7 @@ class QpAssembler:
         lb: np.ndarray | None = None,
         ub: np.ndarray | None = None,
         regularization: float = 0.0,
+        shared_rows: bool = False,
     ) -> None:
         n = layout.size if isinstance(layout, VariableLayout) else int(layout)
         self.layout = layout if isinstance(layout, VariableLayout) else None
@@ -309,14 +390,88 @@ class QpAssembler:
         self._eq_names = _unique_names([e.name for e in self.equalities])
         self._ineq_names = _unique_names([i.name for i in self.inequalities])
         n_obj = sum(o.rows for o in self.objectives)
-        self.problem = QpProblem.zeros(
-            n, sum(e.rows for e in self.equalities), sum(i.rows for i in self.inequalities)
-        )
+        n_eq = sum(e.rows for e in self.equalities)
+        n_ineq = sum(i.rows for i in self.inequalities)
+        self.problem = QpProblem.zeros(n, n_eq, n_ineq)
+        # The stacks the records' arrays are views of (see the class docstring).
+        self._A_obj = np.zeros((n_obj, n))  # (n_obj, n)
+        self._b_obj = np.zeros(n_obj)
+        self._w_obj = np.zeros(n_obj)
+        self.shared_rows = shared_rows
+        if shared_rows:
+            p = self.problem
+            self._A_eq, self._b_eq, self._C, self._l, self._u = p.A, p.b, p.C, p.l, p.u
+        else:
+            self._A_eq = np.zeros((n_eq, n))  # (n_eq, n)
+            self._b_eq = np.zeros(n_eq)
+            self._C = np.zeros((n_ineq, n))  # (n_ineq, n)
+            self._l = np.full(n_ineq, -np.inf)
+            self._u = np.full(n_ineq, np.inf)
         # Stacked, row-scaled objective: A_bar = sqrt(W) A, b_bar = sqrt(W) b.
         self._A_bar = np.zeros((n_obj, n))  # (n_obj, n)
+        self._A_bar_T = self._A_bar.T  # the view np.dot reads for H = A_bar^T A_bar (syrk)
         self._b_bar = np.zeros(n_obj)
         self._sqrt_w = np.zeros(n_obj)
+        self._sqrt_w_col = self._sqrt_w[:, None]  # (n_obj, 1) view
         self._diag = np.einsum("ii->i", self.problem.H)  # writable view of diag(H)
+        self._obj_views: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+        self._eq_views: list[tuple[np.ndarray, np.ndarray]] = []
+        self._ineq_views: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+        for k in range(len(self.objectives)):
+            self._obj_views.append(self._adopt_objective(k))
+        for k in range(len(self.equalities)):
+            self._eq_views.append(self._adopt_equality(k))
+        for k in range(len(self.inequalities)):
+            self._ineq_views.append(self._adopt_inequality(k))
+        self._levels: tuple[tuple[int, ...], list[tuple[int, np.ndarray]]] | None = None
+        self._obj_nonempty = [k for k, o in enumerate(self.objectives) if o.rows > 0]
+        self._obj_starts = np.array(
+            [self._obj_rows[k].start for k in self._obj_nonempty], dtype=np.intp
+        )
+
+    # --- adoption ---------------------------------------------------------------------------
+
+    def _adopt_objective(self, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        obj, rows = self.objectives[k], self._obj_rows[k]
+        _check_shapes("objective", obj.name, self.n, obj.A, obj.b, obj.weight)
+        A, b, w = self._A_obj[rows], self._b_obj[rows], self._w_obj[rows]
+        A[...], b[...], w[...] = obj.A, obj.b, obj.weight
+        obj.A, obj.b, obj.weight = A, b, w
+        return A, b, w
+
+    def _adopt_equality(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        eq, rows = self.equalities[k], self._eq_rows[k]
+        _check_shapes("equality", eq.name, self.n, eq.A, eq.b)
+        A, b = self._A_eq[rows], self._b_eq[rows]
+        A[...], b[...] = eq.A, eq.b
+        eq.A, eq.b = A, b
+        return A, b
+
+    def _adopt_inequality(self, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        ineq, rows = self.inequalities[k], self._ineq_rows[k]
+        _check_shapes("inequality", ineq.name, self.n, ineq.C, ineq.l, ineq.u)
+        C, l, u = self._C[rows], self._l[rows], self._u[rows]  # noqa: E741
+        C[...], l[...], u[...] = ineq.C, ineq.l, ineq.u
+        ineq.C, ineq.l, ineq.u = C, l, u
+        return C, l, u
+
+    def _readopt(self) -> None:
+        """Adopt again every record array replaced since the last call (~1 µs when none was)."""
+        views = self._obj_views
+        for k, obj in enumerate(self.objectives):
+            A, b, w = views[k]
+            if obj.A is not A or obj.b is not b or obj.weight is not w:
+                views[k] = self._adopt_objective(k)
+        eq_views = self._eq_views
+        for k, eq in enumerate(self.equalities):
+            A, b = eq_views[k]
+            if eq.A is not A or eq.b is not b:
+                eq_views[k] = self._adopt_equality(k)
+        ineq_views = self._ineq_views
+        for k, ineq in enumerate(self.inequalities):
+            C, l, u = ineq_views[k]  # noqa: E741
+            if ineq.C is not C or ineq.l is not l or ineq.u is not u:
+                ineq_views[k] = self._adopt_inequality(k)
 
     @property
     def n(self) -> int:
@@ -346,6 +501,41 @@ class QpAssembler:
             raise WbcError("block names need an assembler built from a VariableLayout")
         return self.layout.slice(block)
 
+    # --- each tick --------------------------------------------------------------------------
+
+    def refresh(self, *, constraints: bool = True) -> None:
+        """Read the records: adopt replaced arrays, scale the objective rows, copy the
+        constraint rows and bounds into :attr:`problem` (all of :meth:`assemble` but H and g).
+
+        Afterwards :attr:`stacked_objective` holds :math:`(\\bar A, \\bar b)`.
+
+        Args:
+            constraints: also copy the equality and inequality rows and the bounds into
+                :attr:`problem` (False: only the stacks are current, e.g. when the problem
+                solved is a reduced one built from them).
+
+        Raises:
+            WbcError: if an objective has a negative weight.
+        """
+        self._readopt()
+        sqrt_w = self._sqrt_w
+        if sqrt_w.size:
+            if self._w_obj.min() < 0.0:
+                self._raise_negative_weight()
+            np.sqrt(self._w_obj, out=sqrt_w)
+            np.multiply(self._A_obj, self._sqrt_w_col, out=self._A_bar)
+            np.multiply(self._b_obj, sqrt_w, out=self._b_bar)
+        if constraints:
+            p = self.problem
+            if not self.shared_rows:
+                np.copyto(p.A, self._A_eq)
+                np.copyto(p.b, self._b_eq)
+                np.copyto(p.C, self._C)
+                np.copyto(p.l, self._l)
+                np.copyto(p.u, self._u)
+            np.copyto(p.lb, self.lb)
+            np.copyto(p.ub, self.ub)
+
     def assemble(self) -> QpProblem:
         """Refill :attr:`problem` in place from the records' current arrays and the bounds.
 
@@ -360,36 +550,52 @@ class QpAssembler:
         Raises:
             WbcError: if an objective has a negative weight.
         """
+        self.refresh()
         p = self.problem
-        A_bar, b_bar, sqrt_w = self._A_bar, self._b_bar, self._sqrt_w
-        for obj, rows in zip(self.objectives, self._obj_rows, strict=True):
-            sqrt_w[rows] = obj.weight
-            b_bar[rows] = obj.b
-            A_bar[rows] = obj.A
-        if sqrt_w.size:
-            if sqrt_w.min() < 0.0:
-                self._raise_negative_weight()
-            np.sqrt(sqrt_w, out=sqrt_w)
-            np.multiply(A_bar, sqrt_w[:, None], out=A_bar)
-            np.multiply(b_bar, sqrt_w, out=b_bar)
-            np.dot(A_bar.T, A_bar, out=p.H)
-            np.dot(A_bar.T, b_bar, out=p.g)
+        if self._sqrt_w.size:
+            np.dot(self._A_bar_T, self._A_bar, out=p.H)
+            np.dot(self._A_bar_T, self._b_bar, out=p.g)
             np.negative(p.g, out=p.g)
         else:
             p.H.fill(0.0)
             p.g.fill(0.0)
         if self.regularization:
             self._diag += self.regularization
-        for eq, rows in zip(self.equalities, self._eq_rows, strict=True):
-            p.A[rows] = eq.A
-            p.b[rows] = eq.b
-        for ineq, rows in zip(self.inequalities, self._ineq_rows, strict=True):
-            p.C[rows] = ineq.C
-            p.l[rows] = ineq.l
-            p.u[rows] = ineq.u
-        p.lb[:] = self.lb
-        p.ub[:] = self.ub
         return p
+
+    def weighted_objectives(self) -> list[bool]:
+        """Per objective, whether any of its rows has a weight > 0 (an objective whose weights
+        are all 0 adds nothing to H and g; one reduction over the stacked weights)."""
+        self._readopt()
+        flags = [False] * len(self.objectives)
+        if self._w_obj.size:
+            peaks = (np.maximum.reduceat(self._w_obj, self._obj_starts) > 0.0).tolist()
+            for k, flag in zip(self._obj_nonempty, peaks, strict=True):
+                flags[k] = flag
+        return flags
+
+    @property
+    def stacked_objective(self) -> tuple[np.ndarray, np.ndarray]:
+        """:math:`(\\bar A, \\bar b)` (n_obj, n), (n_obj,) of the last :meth:`refresh` or
+        :meth:`assemble` (the assembler's arrays: do not modify)."""
+        return self._A_bar, self._b_bar
+
+    @property
+    def stacked_constraints(self) -> tuple[np.ndarray, ...]:
+        """The records' stacks (A, b, C, l, u) as the records hold them now (do not modify)."""
+        return self._A_eq, self._b_eq, self._C, self._l, self._u
+
+    def priority_levels(self) -> list[tuple[int, np.ndarray]]:
+        """Rows of :attr:`stacked_objective` per priority level: (priority, row indices),
+        most important (lowest) first; read from the objectives' current ``priority``."""
+        key = tuple(o.priority for o in self.objectives)
+        if self._levels is None or self._levels[0] != key:
+            rows: dict[int, list[int]] = {}
+            for priority, span in zip(key, self._obj_rows, strict=True):
+                rows.setdefault(priority, []).extend(range(span.start, span.stop))
+            levels = [(k, np.array(rows[k], dtype=np.intp)) for k in sorted(rows)]
+            self._levels = (key, levels)
+        return self._levels[1]
 
     def _raise_negative_weight(self) -> None:
         for name, obj in zip(self._obj_names, self.objectives, strict=True):
@@ -429,6 +635,216 @@ class QpAssembler:
                 for name, rows in zip(self._obj_names, self._obj_rows, strict=True)
             },
         )
+
+
+class Elimination:
+    """The assembler's QP with variables eliminated through the equality rows that define them.
+
+    Equality rows R whose columns E read :math:`-I` (:math:`A_{R,E} = -I`, e.g. the actuated
+    rows of the floating-base dynamics, :math:`M_a \\dot v - \\tau - J_a^T w = b_a`) give
+    :math:`x_E = A_{R,K}\\, x_K - b_R` with K the other columns. With :math:`z = x_K`,
+
+    .. math::
+
+        x = T z + t, \\qquad T = \\begin{bmatrix} I \\\\ A_{R,K} \\end{bmatrix}, \\qquad
+        t = \\begin{bmatrix} 0 \\\\ -b_R \\end{bmatrix}
+        \\quad \\text{(rows K, then E, in x's order)}
+
+    and the QP in z is, with :math:`\\bar A, \\bar b` the stacked, scaled objective and O the
+    other equality rows,
+
+    .. math::
+
+        H_z = (\\bar A T)^T \\bar A T + \\varepsilon T^T T, \\quad
+        g_z = -(\\bar A T)^T (\\bar b - \\bar A t) + \\varepsilon T^T t, \\quad
+        A_O T z = b_O - A_O t, \\quad
+        \\begin{bmatrix} l - C t \\\\ lb_E - t_E \\end{bmatrix} \\le
+        \\begin{bmatrix} C T \\\\ A_{R,K} \\end{bmatrix} z \\le
+        \\begin{bmatrix} u - C t \\\\ ub_E - t_E \\end{bmatrix}, \\quad
+        lb_K \\le z \\le ub_K
+
+    (the bounds of the eliminated variables become inequality rows): the same QP as the
+    assembler's on the set where rows R hold, which they do by construction. Sizes:
+    :math:`n - |E|` variables, :math:`n_{eq} - |E|` equality rows, :math:`n_{in} + |E|`
+    inequality rows. When the other rows do not involve the eliminated variables
+    (:math:`A_{O,E} = 0`, :math:`C_{:,E} = 0`: ``free_rows``) they are only restricted to the
+    columns K (:math:`A_O T = A_{O,K}`, :math:`A_O t = 0`), which saves four products a tick.
+
+    Args:
+        assembler: the full QP's assembler.
+        columns: E, the eliminated variables (|E|,) [indices of x].
+        rows: R, one equality row per eliminated variable, in the same order (|E|,) [indices
+            of the stacked equality rows].
+        free_rows: the caller's guarantee that no other equality row and no inequality row has
+            a nonzero in the columns E (checked at the first :meth:`assemble`).
+
+    Raises:
+        WbcError: indices out of range or repeated, or (at the first :meth:`assemble`) rows R
+            whose columns E are not exactly :math:`-I`, or other rows that are not free.
+    """
+
+    def __init__(
+        self,
+        assembler: QpAssembler,
+        columns: np.ndarray,
+        rows: np.ndarray,
+        *,
+        free_rows: bool = False,
+    ) -> None:
+        n, n_eq, n_in = assembler.n, assembler.problem.n_eq, assembler.problem.n_ineq
+        E = np.asarray(columns, dtype=np.intp).reshape(-1)
+        R = np.asarray(rows, dtype=np.intp).reshape(-1)
+        m = E.size
+        if (
+            m == 0
+            or R.size != m
+            or np.unique(E).size != m
+            or np.unique(R).size != m
+            or E.min() < 0
+            or E.max() >= n
+            or R.min() < 0
+            or R.max() >= n_eq
+        ):
+            raise WbcError(
+                f"elimination: {E.size} columns in [0, {n}) and as many distinct equality rows "
+                f"in [0, {n_eq}) needed, got columns {E.tolist()} and rows {R.tolist()}"
+            )
+        self.assembler = assembler
+        self.columns, self.rows = E, R
+        self.free_rows = free_rows
+        keep = np.ones(n, dtype=bool)
+        keep[E] = False
+        K = np.flatnonzero(keep)  # (n - m,)
+        self.kept = K
+        other = np.ones(n_eq, dtype=bool)
+        other[R] = False
+        O = np.flatnonzero(other)  # noqa: E741 — (n_eq - m,)
+        self.other_rows = O
+        nr = n - m
+        self.problem = QpProblem.zeros(nr, n_eq - m, n_in + m)
+        self._E = index_run(E)
+        self._R = index_run(R)
+        self._T = np.zeros((n, nr))  # (n, nr)
+        self._T[K, np.arange(nr)] = 1.0
+        self._t = np.zeros(n)  # (n,), nonzero on E only
+        # flat indices into the row-major stacks: A_{R,K}, A_{O,K}, C_{:,K}
+        self._take_T = R[:, None] * n + K[None, :]
+        self._take_A = O[:, None] * n + K[None, :]
+        self._take_C = np.arange(n_in)[:, None] * n + K[None, :]
+        self._T_E = self._T[self._E]  # a view when E is a run of indices
+        self._t_E = self._t[self._E]
+        self._minus_I = -np.eye(m)
+        self._checked = False
+        n_obj = assembler._A_obj.shape[0]
+        self._AT = np.zeros((n_obj, nr))  # A_bar T
+        self._AT_T = self._AT.T
+        self._r_obj = np.zeros(n_obj)
+        self._AeqT = np.zeros((n_eq, nr))
+        self._r_eq = np.zeros(n_eq)
+        self._Ct = np.zeros(n_in)
+
+    @property
+    def transform(self) -> tuple[np.ndarray, np.ndarray]:
+        """(T, t) of the last :meth:`assemble`: x = T z + t (the arrays: do not modify)."""
+        return self._T, self._t
+
+    def _check(self, A_eq: np.ndarray, C: np.ndarray) -> None:
+        E = self.columns
+        if not np.array_equal(A_eq[self.rows][:, E], self._minus_I):
+            raise WbcError(
+                "elimination: the equality rows do not read -I on the eliminated columns"
+            )
+        if self.free_rows and (
+            np.count_nonzero(A_eq[self.other_rows][:, E]) or np.count_nonzero(C[:, E])
+        ):
+            raise WbcError(
+                "elimination: free_rows, but other equality or inequality rows involve the "
+                "eliminated columns"
+            )
+        self._checked = True
+
+    def assemble(self) -> QpProblem:
+        """Read the assembler's records (:meth:`QpAssembler.refresh`, which leaves the full
+        problem's arrays as they were) and fill :attr:`problem`, the QP in z.
+
+        Raises:
+            WbcError: at the first call, rows R that do not read -I on columns E, or rows that
+                are not free (``free_rows``); a negative objective weight.
+        """
+        asm = self.assembler
+        asm.refresh(constraints=False)
+        A_bar, b_bar = asm._A_bar, asm._b_bar
+        A_eq, b_eq, C, l, u = asm._A_eq, asm._b_eq, asm._C, asm._l, asm._u  # noqa: E741
+        if not self._checked:
+            self._check(A_eq, C)
+        T, t, T_E, t_E = self._T, self._t, self._T_E, self._t_E
+        np.take(A_eq, self._take_T, out=T_E)
+        np.negative(b_eq[self._R], out=t_E)
+        if T_E.base is not T:  # E is not a run of indices: T_E, t_E are copies
+            T[self.columns] = T_E
+            t[self.columns] = t_E
+        p = self.problem
+        # objective
+        AT = self._AT
+        if AT.size:
+            np.dot(A_bar, T, out=AT)
+            np.dot(self._AT_T, AT, out=p.H)
+            r = self._r_obj
+            np.dot(A_bar, t, out=r)
+            np.subtract(b_bar, r, out=r)
+            np.dot(self._AT_T, r, out=p.g)
+            np.negative(p.g, out=p.g)
+        else:
+            p.H.fill(0.0)
+            p.g.fill(0.0)
+        eps = asm.regularization
+        if eps:
+            p.H += eps * (T.T @ T)
+            p.g += eps * (T.T @ t)
+        # the other equality rows, then the inequality rows
+        mi = C.shape[0]
+        if self.free_rows:
+            np.take(A_eq, self._take_A, out=p.A)
+            np.take(b_eq, self.other_rows, out=p.b)
+            np.take(C, self._take_C, out=p.C[:mi])
+            p.l[:mi] = l
+            p.u[:mi] = u
+        else:
+            if p.n_eq:
+                np.dot(A_eq, T, out=self._AeqT)
+                np.take(self._AeqT, self.other_rows, axis=0, out=p.A)
+                r_eq = self._r_eq
+                np.dot(A_eq, t, out=r_eq)
+                np.subtract(b_eq, r_eq, out=r_eq)
+                np.take(r_eq, self.other_rows, out=p.b)
+            if mi:
+                np.dot(C, T, out=p.C[:mi])
+                Ct = self._Ct
+                np.dot(C, t, out=Ct)
+                np.subtract(l, Ct, out=p.l[:mi])
+                np.subtract(u, Ct, out=p.u[:mi])
+        # the eliminated variables' bounds as rows
+        p.C[mi:] = T_E
+        np.subtract(asm.lb[self._E], t_E, out=p.l[mi:])
+        np.subtract(asm.ub[self._E], t_E, out=p.u[mi:])
+        np.take(asm.lb, self.kept, out=p.lb)
+        np.take(asm.ub, self.kept, out=p.ub)
+        return p
+
+    def expand(self, z: np.ndarray) -> np.ndarray:
+        """The full x = T z + t (n,) of a z (n - |E|,) (a new array)."""
+        x = np.empty(self._T.shape[0])
+        x[self.kept] = z
+        x[self._E] = self._T_E @ z + self._t_E
+        return x
+
+
+def index_run(indices: np.ndarray | Sequence[int]) -> slice | np.ndarray:
+    """Consecutive indices as a slice (indexing gives a view, no copy), any others as an array."""
+    idx = np.asarray(indices, dtype=np.intp).reshape(-1)
+    if idx.size and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size)):
+        return slice(int(idx[0]), int(idx[0]) + idx.size)
+    return idx
 
 
 def _check_shapes(kind: str, name: str, n: int, M: np.ndarray, *vectors: np.ndarray) -> None:

@@ -56,7 +56,7 @@ class AngularMomentumTask(AccelerationTask):
 
     def set_gains(self, *, kd: ArrayLike) -> None:
         """Damping :math:`K_L` [1/s], scalar or per axis (3,), >= 0."""
-        self.kd[:] = vector_parameter(kd, 3, f"{self.name}: kd", nonnegative=True)
+        vector_parameter(kd, 3, f"{self.name}: kd", nonnegative=True, out=self.kd)
 
     def set_reference(self, momentum: ArrayLike = 0.0, rate: ArrayLike = 0.0) -> None:
         """Reference angular momentum about the COM, world axes (no arguments: damp to zero).
@@ -65,8 +65,8 @@ class AngularMomentumTask(AccelerationTask):
             momentum: :math:`L^d` (3,) [kg m²/s].
             rate: feed-forward :math:`\\dot L^{ff}` (3,) [N m].
         """
-        self.momentum_ref[:] = vector_parameter(momentum, 3, f"{self.name}: momentum")
-        self.rate_ff[:] = vector_parameter(rate, 3, f"{self.name}: rate")
+        vector_parameter(momentum, 3, f"{self.name}: momentum", out=self.momentum_ref)
+        vector_parameter(rate, 3, f"{self.name}: rate", out=self.rate_ff)
         self._mark_reference_set()
 
     def _compute(self, model: RobotModel) -> None:

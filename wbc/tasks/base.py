@@ -36,6 +36,7 @@ class turns them into the QP rows (``examples/custom_task.py``).
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from typing import ClassVar
 
@@ -45,31 +46,64 @@ from numpy.typing import ArrayLike
 from wbc.exceptions import ReferenceNotSet, WbcError
 from wbc.model.robot_model import RobotModel
 from wbc.qp.layout import VariableLayout
+from wbc.qp.problem import index_run
 from wbc.qp.records import Objective
 
-__all__ = ["AccelerationTask", "Task", "block_size", "count_feet", "vector_parameter"]
+__all__ = [
+    "AccelerationTask",
+    "Task",
+    "block_size",
+    "count_feet",
+    "index_run",
+    "vector_parameter",
+]
 
 
 def vector_parameter(
-    value: ArrayLike, size: int, name: str, *, nonnegative: bool = False
+    value: ArrayLike,
+    size: int,
+    name: str,
+    *,
+    nonnegative: bool = False,
+    out: np.ndarray | None = None,
 ) -> np.ndarray:
     """A scalar or a length-``size`` sequence as a finite float vector (size,).
+
+    Args:
+        value: a scalar or ``size`` values.
+        size: the vector's length.
+        name: what it is, for the error message.
+        nonnegative: refuse negative entries.
+        out: if given, the vector (size,) is written into it (after the checks: on an error
+            ``out`` is left as it was) and returned; otherwise a new array.
 
     Raises:
         WbcError: wrong length, a non-finite entry, or a negative one when ``nonnegative``.
     """
+    if type(value) is float or type(value) is int:  # the per-tick fast path: no array made
+        scalar = float(value)
+        if not math.isfinite(scalar):
+            raise WbcError(f"{name}: values must be finite, got {np.full(size, scalar)}")
+        if nonnegative and scalar < 0.0:
+            raise WbcError(f"{name}: values must be >= 0, got {np.full(size, scalar)}")
+        if out is None:
+            return np.full(size, scalar)
+        out.fill(scalar)
+        return out
     array = np.asarray(value, dtype=float)
     if array.ndim == 0:
         array = np.full(size, float(array))
     elif array.shape != (size,):
         raise WbcError(f"{name}: expected a scalar or {size} values, got shape {array.shape}")
-    else:
-        array = array.copy()
-    if not np.all(np.isfinite(array)):
+    # Σx is finite only if every entry is (a finite sum that overflows falls back to isfinite)
+    if not math.isfinite(float(array.sum())) and not np.all(np.isfinite(array)):
         raise WbcError(f"{name}: values must be finite, got {array}")
     if nonnegative and np.any(array < 0.0):
         raise WbcError(f"{name}: values must be >= 0, got {array}")
-    return array
+    if out is None:
+        return array.copy() if array is value else array
+    out[:] = array
+    return out
 
 
 def block_size(layout: VariableLayout, name: str) -> int:
@@ -121,6 +155,8 @@ class Task(ABC):
         self.objective = Objective.zeros(name, rows, layout.size, 0.0, 0)
         self._active = True
         self._has_reference = False
+        # The A array whose constant entries (a task's fixed pattern) are written; None: to do.
+        self._constants_in: np.ndarray | None = None
         self.set_priority(priority)
         self.set_weight(weight)
 
@@ -178,6 +214,20 @@ class Task(ABC):
         if not self._active:
             self.objective.A[:] = 0.0
             self.objective.b[:] = 0.0
+            self._constants_in = None
+
+    def _constants_needed(self) -> bool:
+        """Whether this tick's A must get the task's constant entries: once per A array (an
+        assembler adopts the record's arrays) and again after the rows were zeroed.
+
+        A task whose A has a fixed part (a selection, an identity) writes it only when this is
+        True; the formulation zeroes only released wrench columns, which such parts avoid.
+        """
+        A = self.objective.A
+        if self._constants_in is A:
+            return False
+        self._constants_in = A
+        return True
 
     def update(self, model: RobotModel) -> Objective:
         """Fill A and b in place from the updated model and the current reference.
@@ -222,6 +272,10 @@ class AccelerationTask(Task):
         row_scale: constant factor applied to the rows of A and b [-].
     """
 
+    #: J (and row_scale) never change after the first update: A's dv columns are then written
+    #: once per A array (a subclass whose J is a constant selection sets it).
+    constant_jacobian: ClassVar[bool] = False
+
     def __init__(
         self,
         layout: VariableLayout,
@@ -248,11 +302,14 @@ class AccelerationTask(Task):
         self._compute(model)
         A, b = self.objective.A, self.objective.b
         np.subtract(self.desired, self.drift, out=b)
-        if self.row_scale == 1.0:
-            A[:, self._dv] = self.jacobian
-        else:
-            np.multiply(self.jacobian, self.row_scale, out=A[:, self._dv])
-            b *= self.row_scale
+        scale = self.row_scale
+        if scale != 1.0:
+            b *= scale
+        if not self.constant_jacobian or self._constants_needed():
+            if scale == 1.0:
+                A[:, self._dv] = self.jacobian
+            else:
+                np.multiply(self.jacobian, scale, out=A[:, self._dv])
 
     def task_acceleration(self, dv: np.ndarray) -> np.ndarray:
         """Task acceleration :math:`J\\dot v + \\dot J v` (m,) for joint accelerations dv (nv,)."""

@@ -27,6 +27,8 @@ drift is 0; the task still reads both from :class:`~wbc.model.robot_model.RobotM
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
@@ -50,13 +52,12 @@ def tilt_error(rotation: np.ndarray) -> np.ndarray:
 
     Upside down (:math:`z_b = -e_z`) the axis is ambiguous; the world x axis is used.
     """
-    z_b = rotation[:, 2]
-    axis = np.array([z_b[1], -z_b[0], 0.0])  # z_b × e_z
-    sin_angle = float(np.hypot(axis[0], axis[1]))
-    cos_angle = float(z_b[2])
+    x, y, cos_angle = rotation[:, 2].tolist()  # z_b; z_b × e_z = (y, -x, 0)
+    sin_angle = math.hypot(y, x)
     if sin_angle < 1e-12:
         return np.zeros(3) if cos_angle > 0.0 else np.array([np.pi, 0.0, 0.0])
-    return (np.arctan2(sin_angle, cos_angle) / sin_angle) * axis
+    k = math.atan2(sin_angle, cos_angle) / sin_angle
+    return np.array([k * y, k * -x, 0.0])
 
 
 class BaseOrientationTask(AccelerationTask):
@@ -97,11 +98,12 @@ class BaseOrientationTask(AccelerationTask):
         self.angular_acceleration_ff = np.zeros(3)
         self.error = np.zeros(3)
         self._frame_rotation: np.ndarray | None = None  # base body frame in its joint frame
+        self._frame_is_body = False  # that rotation is the identity
 
     def set_gains(self, *, kp: ArrayLike, kd: ArrayLike) -> None:
         """PD gains: kp [1/s²], kd [1/s], scalars or per axis (3,), >= 0."""
-        self.kp[:] = vector_parameter(kp, 3, f"{self.name}: kp", nonnegative=True)
-        self.kd[:] = vector_parameter(kd, 3, f"{self.name}: kd", nonnegative=True)
+        vector_parameter(kp, 3, f"{self.name}: kp", nonnegative=True, out=self.kp)
+        vector_parameter(kd, 3, f"{self.name}: kd", nonnegative=True, out=self.kd)
 
     def set_reference(
         self,
@@ -164,7 +166,11 @@ class BaseOrientationTask(AccelerationTask):
                     f"{self.name}: frame {frame.name!r} is not fixed to the root body; frames on "
                     f"it: {', '.join(on_root)}"
                 )
-            self._frame_rotation = frame.placement.rotation.copy()
+            rotation = frame.placement.rotation.copy()
+            self._frame_rotation = rotation
+            self._frame_is_body = bool(np.array_equal(rotation, np.eye(3)))
+        if self._frame_is_body:  # the root body's own frame: no product needed
+            return model.base_rotation
         return model.base_rotation @ self._frame_rotation
 
     def _compute(self, model: RobotModel) -> None:

@@ -71,8 +71,9 @@ class ComTask(AccelerationTask):
 
     def set_gains(self, *, kp: ArrayLike, kd: ArrayLike) -> None:
         """PD gains: kp [1/s²], kd [1/s], scalars or per axis (3,), >= 0."""
-        self.kp[:] = vector_parameter(kp, 3, f"{self.name}: kp", nonnegative=True)
-        self.kd[:] = vector_parameter(kd, 3, f"{self.name}: kd", nonnegative=True)
+        vector_parameter(kp, 3, f"{self.name}: kp", nonnegative=True, out=self.kp)
+        vector_parameter(kd, 3, f"{self.name}: kd", nonnegative=True, out=self.kd)
+        self._feedback = bool(self.kp.any() or self.kd.any())
 
     def set_reference(
         self,
@@ -88,13 +89,12 @@ class ComTask(AccelerationTask):
             velocity: :math:`\\dot c^d` (3,) [m/s].
             acceleration: feed-forward :math:`\\ddot c^{ff}` (3,) [m/s²].
         """
-        if position is None:
-            self._hold_current = True
-        else:
-            self.position_ref[:] = vector_parameter(position, 3, f"{self.name}: position")
-            self._hold_current = False
-        self.velocity_ref[:] = vector_parameter(velocity, 3, f"{self.name}: velocity")
-        self.acceleration_ff[:] = vector_parameter(acceleration, 3, f"{self.name}: acceleration")
+        name = self.name
+        if position is not None:
+            vector_parameter(position, 3, f"{name}: position", out=self.position_ref)
+        vector_parameter(velocity, 3, f"{name}: velocity", out=self.velocity_ref)
+        vector_parameter(acceleration, 3, f"{name}: acceleration", out=self.acceleration_ff)
+        self._hold_current = position is None
         self._mark_reference_set()
 
     def _compute(self, model: RobotModel) -> None:
@@ -103,9 +103,12 @@ class ComTask(AccelerationTask):
             self._hold_current = False
         self.jacobian[:] = model.J_com
         self.drift[:] = model.com_drift
-        self.desired[:] = (
-            self.acceleration_ff
-            + self.kp * (self.position_ref - model.com)
-            + self.kd * (self.velocity_ref - model.vcom)
-        )
+        if self._feedback:
+            self.desired[:] = (
+                self.acceleration_ff
+                + self.kp * (self.position_ref - model.com)
+                + self.kd * (self.velocity_ref - model.vcom)
+            )
+        else:  # no gains (wbc_qp's COM task): the feed-forward alone
+            self.desired[:] = self.acceleration_ff
         self.row_scale = model.mass if self.mode == "linear_momentum" else 1.0

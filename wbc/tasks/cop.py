@@ -72,6 +72,16 @@ class CopTask(Task):
             raise WbcError(f"{name}: the layout has no wrench block w0; blocks: {layout.names}")
         self._wrench = [layout.wrench(i) for i in range(self.n_feet)]
         self.point = np.zeros(3)  # P = (p_x, p_y, z_ground) [m]
+        # The rows' wrench columns, one (2, 6) block per foot: [[0, -r_z, r_y, 1, 0, 0],
+        # [r_z, 0, -r_x, 0, 1, 0]]; the constants are set here, r_i each update.
+        start, stop = self._wrench[0].start, self._wrench[-1].stop
+        contiguous = all(w.start == start + 6 * i for i, w in enumerate(self._wrench))
+        self._span = slice(start, stop) if contiguous else None  # every wrench block at once
+        self._blocks = np.zeros((2, self.n_feet, 6))  # (2, n_feet, 6)
+        self._blocks[0, :, 3] = 1.0
+        self._blocks[1, :, 4] = 1.0
+        self._rows = self._blocks.reshape(2, 6 * self.n_feet)  # (2, 6 n_feet) view
+        self._r = np.zeros((self.n_feet, 3))  # r_i = o_i - P (n_feet, 3) [m]
 
     def set_reference(self, cop: ArrayLike, ground_height: float = 0.0) -> None:
         """Desired COP.
@@ -80,8 +90,8 @@ class CopTask(Task):
             cop: :math:`(p^d_x, p^d_y)` (2,) [m], world.
             ground_height: height :math:`z_g` of the ground plane [m].
         """
-        self.point[:2] = vector_parameter(cop, 2, f"{self.name}: cop")
-        self.point[2] = float(vector_parameter(ground_height, 1, f"{self.name}: ground_height")[0])
+        vector_parameter(cop, 2, f"{self.name}: cop", out=self.point[:2])
+        vector_parameter(ground_height, 1, f"{self.name}: ground_height", out=self.point[2:])
         self._mark_reference_set()
 
     def _fill(self, model: RobotModel) -> None:
@@ -90,12 +100,20 @@ class CopTask(Task):
                 f"{self.name}: layout has {self.n_feet} wrench blocks, "
                 f"the model {len(model.sole_placements_world)} soles"
             )
+        r, blocks = self._r, self._blocks
+        placements = model.sole_placements_world
+        for i in range(self.n_feet):
+            r[i] = placements[i].translation
+        r -= self.point
+        np.negative(r[:, 2], out=blocks[0, :, 1])  # m_P,x = m_x - r_z f_y + r_y f_z
+        blocks[0, :, 2] = r[:, 1]
+        blocks[1, :, 0] = r[:, 2]  # m_P,y = m_y + r_z f_x - r_x f_z
+        np.negative(r[:, 0], out=blocks[1, :, 2])
         A = self.objective.A
-        for i, block in enumerate(self._wrench):
-            r = model.sole_placements_world[i].translation - self.point
-            s = block.start
-            # m_P,x = m_x - r_z f_y + r_y f_z
-            A[0, s : s + 6] = (0.0, -r[2], r[1], 1.0, 0.0, 0.0)
-            # m_P,y = m_y + r_z f_x - r_x f_z
-            A[1, s : s + 6] = (r[2], 0.0, -r[0], 0.0, 1.0, 0.0)
-        self.objective.b[:] = 0.0
+        if self._span is not None:
+            A[:, self._span] = self._rows
+        else:
+            for i, block in enumerate(self._wrench):
+                A[:, block] = blocks[:, i]
+        if self._constants_needed():
+            self.objective.b[:] = 0.0

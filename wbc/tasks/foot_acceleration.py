@@ -11,6 +11,7 @@ term only corrects drift.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,7 +44,7 @@ def foot_acceleration(
     """Desired classical sole acceleration (6,) toward the target (see module docstring)."""
     placement = model.sole_placements_world[foot]
     twist = model.sole_twists[foot]
-    c, s = np.cos(yaw), np.sin(yaw)
+    c, s = math.cos(yaw), math.sin(yaw)
     R_des = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
     a = np.empty(6)
     a[:3] = (

@@ -76,6 +76,7 @@ class FootContactTask(AccelerationTask):
         self.set_gains(kp=kp, kd=kd, kp_rot=kp_rot, kd_rot=kd_rot)
         self.anchor: pin.SE3 | None = None
         self._equality = Equality(self.name, self.objective.A, self.objective.b)
+        self._rows = (self.objective.A, self.objective.b)  # the arrays both records share
 
     def set_gains(
         self, *, kp: float, kd: float, kp_rot: float | None = None, kd_rot: float | None = None
@@ -86,6 +87,8 @@ class FootContactTask(AccelerationTask):
         self.kp_rot = _gain(kp if kp_rot is None else kp_rot, f"{self.name}: kp_rot")
         self.kd_rot = _gain(kd if kd_rot is None else kd_rot, f"{self.name}: kd_rot")
         self._rigid = self.kp == self.kd == self.kp_rot == self.kd_rot == 0.0
+        self._damping_only = self.kp == self.kp_rot == 0.0
+        self._minus_kd = -np.array([self.kd] * 3 + [self.kd_rot] * 3)  # (6,) [1/s]
         if self._rigid:
             self.desired[:] = 0.0
 
@@ -96,7 +99,30 @@ class FootContactTask(AccelerationTask):
 
     def equality(self) -> Equality:
         """The rows as a hard constraint :math:`J_i\\dot v = a_i - \\dot J_i v` (shared arrays)."""
+        self._share_rows()
         return self._equality
+
+    def _share_rows(self) -> None:
+        """Keep the objective and the equality on the same arrays: an assembler that adopts
+        one record's arrays (:class:`~wbc.qp.problem.QpAssembler`) gives them to the other."""
+        obj, eq = self.objective, self._equality
+        A, b = self._rows
+        if eq.A is not A or eq.b is not b:  # the equality's rows were adopted
+            obj.A, obj.b = eq.A, eq.b
+        elif obj.A is not A or obj.b is not b:  # the objective's
+            eq.A, eq.b = obj.A, obj.b
+        else:
+            return
+        self._rows = (obj.A, obj.b)
+
+    def set_active(self, active: bool) -> None:
+        """Turn the task on or off; off zeroes its rows (0 = 0), the shape stays."""
+        self._share_rows()
+        super().set_active(active)
+
+    def _fill(self, model: RobotModel) -> None:
+        self._share_rows()
+        super()._fill(model)
 
     def _compute(self, model: RobotModel) -> None:
         if self.foot >= len(model.sole_frame_ids):
@@ -113,6 +139,9 @@ class FootContactTask(AccelerationTask):
         if self._rigid:
             return  # zero gains: a = 0 (set once in set_gains)
         twist = model.sole_twists[self.foot]
+        if self._damping_only:  # kp = kp_rot = 0 (the presets): a = -kd (ṗ, ω)
+            np.multiply(twist, self._minus_kd, out=a)
+            return
         a[:3] = self.kp * (self.anchor.translation - placement.translation) - self.kd * twist[:3]
         a[3:] = (
             self.kp_rot * pin.log3(self.anchor.rotation @ placement.rotation.T)

@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike
 from wbc.exceptions import WbcError
 from wbc.model.robot_model import RobotModel
 from wbc.qp.layout import VariableLayout
-from wbc.tasks.base import AccelerationTask, block_size, vector_parameter
+from wbc.tasks.base import AccelerationTask, block_size, index_run, vector_parameter
 
 __all__ = ["PostureTask"]
 
@@ -33,6 +33,8 @@ class PostureTask(AccelerationTask):
         kd: velocity gain [1/s], scalar or per joint, >= 0.
         name: label.
     """
+
+    constant_jacobian = True  # S, set at the first update
 
     def __init__(
         self,
@@ -55,11 +57,14 @@ class PostureTask(AccelerationTask):
         self.accelerations_ff = np.zeros(nj)
         self._hold_current = True
         self._selection_ready = False
+        self._q_index: slice | np.ndarray = np.zeros(0, dtype=int)  # actuated q, v entries
+        self._v_index: slice | np.ndarray = np.zeros(0, dtype=int)
 
     def set_gains(self, *, kp: ArrayLike, kd: ArrayLike) -> None:
         """PD gains: kp [1/s²], kd [1/s], scalars or per joint (nj,), >= 0."""
-        self.kp[:] = vector_parameter(kp, self.n_joints, f"{self.name}: kp", nonnegative=True)
-        self.kd[:] = vector_parameter(kd, self.n_joints, f"{self.name}: kd", nonnegative=True)
+        n = self.n_joints
+        vector_parameter(kp, n, f"{self.name}: kp", nonnegative=True, out=self.kp)
+        vector_parameter(kd, n, f"{self.name}: kd", nonnegative=True, out=self.kd)
 
     def set_reference(
         self,
@@ -75,14 +80,12 @@ class PostureTask(AccelerationTask):
             velocities: :math:`v^{ref}` (nj,) [rad/s].
             accelerations: feed-forward :math:`\\ddot q^{ff}` (nj,) [rad/s²].
         """
-        n = self.n_joints
-        if positions is None:
-            self._hold_current = True
-        else:
-            self.positions_ref[:] = vector_parameter(positions, n, f"{self.name}: positions")
-            self._hold_current = False
-        self.velocities_ref[:] = vector_parameter(velocities, n, f"{self.name}: velocities")
-        self.accelerations_ff[:] = vector_parameter(accelerations, n, f"{self.name}: accelerations")
+        n, name = self.n_joints, self.name
+        if positions is not None:
+            vector_parameter(positions, n, f"{name}: positions", out=self.positions_ref)
+        vector_parameter(velocities, n, f"{name}: velocities", out=self.velocities_ref)
+        vector_parameter(accelerations, n, f"{name}: accelerations", out=self.accelerations_ff)
+        self._hold_current = positions is None
         self._mark_reference_set()
 
     def _compute(self, model: RobotModel) -> None:
@@ -95,13 +98,15 @@ class PostureTask(AccelerationTask):
         if not self._selection_ready:
             self.jacobian[:] = 0.0
             self.jacobian[np.arange(self.n_joints), joints_v] = 1.0
+            self._q_index = index_run(model.actuated_q)
+            self._v_index = index_run(joints_v)
             self._selection_ready = True
-        q_j = model.q[model.actuated_q]
+        q_j = model.q[self._q_index]
         if self._hold_current:
             self.positions_ref[:] = q_j
             self._hold_current = False
         self.desired[:] = (
             self.accelerations_ff
             + self.kp * (self.positions_ref - q_j)
-            + self.kd * (self.velocities_ref - model.v[joints_v])
+            + self.kd * (self.velocities_ref - model.v[self._v_index])
         )

@@ -56,12 +56,13 @@ class TorqueRegularization(Task):
     def set_reference(self, torques: ArrayLike = 0.0) -> None:
         """Reference torques :math:`\\tau^{ref}` (nj,) [N m], controller joint order (no
         arguments: zero)."""
-        self.reference[:] = vector_parameter(torques, self.rows, f"{self.name}: torques")
+        vector_parameter(torques, self.rows, f"{self.name}: torques", out=self.reference)
         self._mark_reference_set()
 
     def _fill(self, model: RobotModel) -> None:
-        A = self.objective.A
-        A[np.arange(self.rows), np.arange(self._tau.start, self._tau.stop)] = 1.0
+        if self._constants_needed():
+            A = self.objective.A
+            A[np.arange(self.rows), np.arange(self._tau.start, self._tau.stop)] = 1.0
         self.objective.b[:] = self.reference
 
 
@@ -99,6 +100,7 @@ class WrenchRegularization(Task):
         )
         super().__init__(layout, 6 * self.n_feet, weight=weight, priority=priority, name=name)
         self.reference = np.zeros((self.n_feet, 6))
+        self._flat = self.reference.reshape(-1)  # (6 n_feet,) view
 
     def set_weight(self, weight: ArrayLike) -> None:
         """Weight: scalar, per wrench component (6,), or per row (6 n_feet,), all >= 0."""
@@ -110,20 +112,20 @@ class WrenchRegularization(Task):
     def set_reference(self, wrenches: ArrayLike = 0.0) -> None:
         """Reference wrenches (n_feet, 6) (force [N], moment about the sole [N m], world); no
         arguments: zero."""
-        array = np.asarray(wrenches, dtype=float)
-        if array.ndim == 2:
+        array = wrenches if isinstance(wrenches, float | int) else np.asarray(wrenches, float)
+        if isinstance(array, np.ndarray) and array.ndim == 2:
             if array.shape != (self.n_feet, 6):
                 raise WbcError(
                     f"{self.name}: wrenches must have shape ({self.n_feet}, 6), got {array.shape}"
                 )
             array = array.reshape(-1)
-        flat = vector_parameter(array, 6 * self.n_feet, f"{self.name}: wrenches")
-        self.reference[:] = flat.reshape(self.n_feet, 6)
+        vector_parameter(array, 6 * self.n_feet, f"{self.name}: wrenches", out=self._flat)
         self._mark_reference_set()
 
     def _fill(self, model: RobotModel) -> None:
-        self.objective.A[np.arange(self.rows), self._columns] = 1.0
-        self.objective.b[:] = self.reference.reshape(-1)
+        if self._constants_needed():
+            self.objective.A[np.arange(self.rows), self._columns] = 1.0
+        self.objective.b[:] = self._flat
 
 
 class AccelerationRegularization(AccelerationTask):
@@ -150,9 +152,11 @@ class AccelerationRegularization(AccelerationTask):
         self.jacobian[:] = np.eye(self.rows)
         self.reference = np.zeros(self.rows)
 
+    constant_jacobian = True  # I
+
     def set_reference(self, accelerations: ArrayLike = 0.0) -> None:
         """Reference joint accelerations :math:`\\dot v^{ref}` (nv,) (no arguments: zero)."""
-        self.reference[:] = vector_parameter(accelerations, self.rows, f"{self.name}: dv")
+        vector_parameter(accelerations, self.rows, f"{self.name}: dv", out=self.reference)
         self._mark_reference_set()
 
     def _compute(self, model: RobotModel) -> None:

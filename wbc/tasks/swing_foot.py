@@ -90,9 +90,9 @@ class SwingFootTask(AccelerationTask):
             acceleration: :math:`\\ddot p^d` (3,) [m/s²].
             yaw: target sole yaw ψ [rad] (sole flat: :math:`R^d = R_z(ψ)`).
         """
-        self.position[:] = vector_parameter(position, 3, f"{self.name}: position")
-        self.velocity[:] = vector_parameter(velocity, 3, f"{self.name}: velocity")
-        self.acceleration[:] = vector_parameter(acceleration, 3, f"{self.name}: acceleration")
+        vector_parameter(position, 3, f"{self.name}: position", out=self.position)
+        vector_parameter(velocity, 3, f"{self.name}: velocity", out=self.velocity)
+        vector_parameter(acceleration, 3, f"{self.name}: acceleration", out=self.acceleration)
         self.yaw = float(vector_parameter(yaw, 1, f"{self.name}: yaw")[0])
         self._mark_reference_set()
 

@@ -33,9 +33,10 @@ from wbc.balance.contact_plan import ContactPlan, Phase
 from wbc.balance.geometry import alpha_interval
 from wbc.balance.layer import BalanceOutput
 from wbc.balance.polygon import ConvexPolygon
+from wbc.config.tasks import SwingFootTaskParams
 from wbc.distribution.contact_dynamics import torques_for_contact_wrenches
 from wbc.distribution.cop_allocation import allocate_cops, cop_of_wrench, realizable_alpha_range
-from wbc.distribution.foot_motion import desired_foot_accelerations
+from wbc.distribution.foot_motion import STANCE_HOLD_GAINS, desired_foot_accelerations
 from wbc.distribution.strategy import StrategyResult
 from wbc.model.robot_model import RobotModel
 from wbc.tasks.foot_acceleration import FootGains
@@ -83,10 +84,8 @@ class AlphaSplit:
             shift), so that no stance foot is unloaded.
     """
 
-    swing_gains: FootGains = field(default_factory=FootGains)
-    hold_gains: FootGains = field(
-        default_factory=lambda: FootGains(kp=100.0, kd=20.0, kp_rot=100.0, kd_rot=20.0)
-    )
+    swing_gains: FootGains = field(default_factory=lambda: FootGains.of(SwingFootTaskParams()))
+    hold_gains: FootGains = STANCE_HOLD_GAINS
     realizable_alpha: bool = True
     min_alpha: float = 0.1
     name: str = "alpha_split"

@@ -18,7 +18,11 @@ from wbc.balance.contact_plan import ContactPlan
 from wbc.model.robot_model import RobotModel
 from wbc.tasks.foot_acceleration import FootGains, foot_acceleration
 
-__all__ = ["desired_foot_accelerations"]
+__all__ = ["STANCE_HOLD_GAINS", "desired_foot_accelerations"]
+
+STANCE_HOLD_GAINS = FootGains(kp=100.0, kd=20.0, kp_rot=100.0, kd_rot=20.0)
+"""Stance-foot drift correction of the Jacobian-map strategies [1/s², 1/s] (alpha_split,
+wrench_qp)."""
 
 
 def desired_foot_accelerations(

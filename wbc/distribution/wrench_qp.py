@@ -55,10 +55,10 @@ import numpy as np
 from wbc.balance.contact_plan import ContactPlan
 from wbc.balance.layer import BalanceOutput
 from wbc.config.cone import ConeParams
-from wbc.config.tasks import WrenchQpTasks
+from wbc.config.tasks import SwingFootTaskParams, WrenchQpTasks
 from wbc.constraints.contact_wrench_cone import make_cones, update_cones
 from wbc.distribution.contact_dynamics import torques_for_contact_wrenches
-from wbc.distribution.foot_motion import desired_foot_accelerations
+from wbc.distribution.foot_motion import STANCE_HOLD_GAINS, desired_foot_accelerations
 from wbc.distribution.strategy import StrategyResult
 from wbc.exceptions import InfeasibleProblem
 from wbc.model.robot_model import RobotModel
@@ -118,10 +118,8 @@ class WrenchQp:
     cone: ConeParams = field(default_factory=ConeParams)
     tasks: WrenchQpTasks = field(default_factory=WrenchQpTasks)
     torque_scale: float = 1.0
-    swing_gains: FootGains = field(default_factory=FootGains)
-    hold_gains: FootGains = field(
-        default_factory=lambda: FootGains(kp=100.0, kd=20.0, kp_rot=100.0, kd_rot=20.0)
-    )
+    swing_gains: FootGains = field(default_factory=lambda: FootGains.of(SwingFootTaskParams()))
+    hold_gains: FootGains = STANCE_HOLD_GAINS
     name: str = "wrench_qp"
     max_iter: int | None = None
     time_limit: float | None = None

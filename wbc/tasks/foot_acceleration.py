@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from wbc.config.tasks import SwingFootTaskParams
 from wbc.model.robot_model import RobotModel
 
 __all__ = ["FootGains", "foot_acceleration"]
@@ -24,12 +25,19 @@ __all__ = ["FootGains", "foot_acceleration"]
 
 @dataclass(frozen=True)
 class FootGains:
-    """Acceleration-level PD gains: linear [1/s², 1/s], angular [1/s², 1/s]."""
+    """Acceleration-level PD gains: linear [1/s², 1/s], angular [1/s², 1/s] (no defaults here:
+    the swing foot's are :class:`wbc.config.tasks.SwingFootTaskParams`', the stance hold's
+    :data:`wbc.distribution.foot_motion.STANCE_HOLD_GAINS`)."""
 
-    kp: float = 400.0
-    kd: float = 40.0
-    kp_rot: float = 400.0
-    kd_rot: float = 40.0
+    kp: float
+    kd: float
+    kp_rot: float
+    kd_rot: float
+
+    @classmethod
+    def of(cls, params: SwingFootTaskParams) -> FootGains:
+        """The gains of a swing-foot task record."""
+        return cls(kp=params.kp, kd=params.kd, kp_rot=params.kp_rot, kd_rot=params.kd_rot)
 
 
 def foot_acceleration(

@@ -28,17 +28,16 @@ Run: ``python benchmarks/qp_backends.py [--sequence recorded|drifting] [--second
 from __future__ import annotations
 
 import argparse
-import contextlib
 import gc
-import os
 import sys
 import time
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import qpsolvers
+from _quiet import quiet_stdout
 
 from wbc.qp.backends import make_backend
 from wbc.qp.problem import QpProblem
@@ -50,20 +49,6 @@ from qp_sequences import drifting_sequence, record_closed_loop
 
 SOLVERS = [s for s in ("daqp", "proxqp", "osqp", "quadprog") if s in qpsolvers.available_solvers]
 MODES = ("warm", "cold", "solve_qp")
-
-
-@contextlib.contextmanager
-def _quiet_stdout() -> Iterator[None]:
-    """Silence C-level stdout (OSQP prints "Polishing not needed" even when not verbose)."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    with open(os.devnull, "w") as devnull:
-        os.dup2(devnull.fileno(), 1)
-        try:
-            yield
-        finally:
-            os.dup2(saved, 1)
-            os.close(saved)
 
 
 def _run(
@@ -164,7 +149,7 @@ def main() -> None:
         pooled: dict[str, tuple[list[float], list[Solution], list[float]]] = {
             mode: ([], [], []) for mode in MODES
         }
-        with _quiet_stdout():
+        with quiet_stdout():
             for _ in range(args.repeat):
                 calls = {mode: _caller(mode, solver, sequence) for mode in MODES}
                 for mode, (t, sols, first) in _run(sequence, calls, rng).items():

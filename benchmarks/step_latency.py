@@ -25,16 +25,14 @@ Run::
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
-import os
 import sys
 import time
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from _quiet import quiet_stdout
 
 from wbc.config.scenario import load_scenario
 from wbc.qp.solve import installed_solvers
@@ -56,23 +54,9 @@ def _stats(values: list[float]) -> dict[str, float]:
     }
 
 
-@contextlib.contextmanager
-def _quiet_stdout() -> Iterator[None]:
-    """Silence writes to file descriptor 1 (OSQP prints "Polishing not needed" from C)."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    with open(os.devnull, "w") as devnull:
-        os.dup2(devnull.fileno(), 1)
-        try:
-            yield
-        finally:
-            os.dup2(saved, 1)
-            os.close(saved)
-
-
 def run(robot: str, strategy: str, seconds: float, solver: str | None) -> dict[str, Any]:
     """Stage statistics [µs] of one preset run, with the solvers' own printing silenced."""
-    with _quiet_stdout():
+    with quiet_stdout():
         return _run(robot, strategy, seconds, solver)
 
 

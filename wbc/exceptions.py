@@ -102,10 +102,13 @@ class ControllerStopped(WbcError):
         self.key = key
         self.counts = dict(counts or {})
 
+    _FIELDS = ("tick", "t", "phase", "level", "status", "key", "counts")
+
     def __reduce__(self) -> tuple[Any, ...]:
         """Picklable (a run in another process): the keyword arguments travel too."""
-        names = ("tick", "t", "phase", "level", "status", "key", "counts")
-        return (
-            partial(type(self), **{name: getattr(self, name) for name in names}),
-            (self.reason,),
-        )
+        fields = {name: getattr(self, name) for name in self._FIELDS}
+        return (partial(type(self), **fields), (self.reason,))
+
+    def with_reason(self, reason: str) -> ControllerStopped:
+        """The same stop with another reason (e.g. prefixed by where it happened)."""
+        return type(self)(reason, **{name: getattr(self, name) for name in self._FIELDS})

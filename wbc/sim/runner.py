@@ -210,16 +210,8 @@ def prepare_run(
             stance.q, settle_time=scenario.stance.settle_time, hold=controller.compute
         )
     except ControllerStopped as stop:
-        raise ControllerStopped(
-            f"while settling (the run's t = 0 is after it): {stop.reason}",
-            tick=stop.tick,
-            t=stop.t,
-            phase=stop.phase,
-            level=stop.level,
-            status=stop.status,
-            key=stop.key,
-            counts=stop.counts,
-        ) from stop
+        reason = f"while settling (the run's t = 0 is after it): {stop.reason}"
+        raise stop.with_reason(reason) from stop
     if isinstance(controller, BalanceRun):
         controller.controller.reset()  # the run starts with no plan and double support
     return PreparedRun(robot, plant, model, controller, state)

@@ -140,6 +140,7 @@ class MujocoPlant:
         self._tau_command = np.zeros(nj)
         self._tau_clamped = np.zeros(nj)
         self._tick = 0
+        self._converted: tuple[int, np.ndarray, np.ndarray] | None = None
         self._warnings_seen = 0
         self._contacts = self.contact_sensor.measure(self.data)
 
@@ -192,6 +193,7 @@ class MujocoPlant:
         jmap = self.joint_map
         q = jmap.q_pin(self.data.qpos)
         v = jmap.v_pin(q, self.data.qvel)
+        self._converted = (self._tick, q, v)  # measure() at this tick reuses the conversion
         base_height = float(q[2])
         contacts = self._contacts
         fall = None
@@ -217,9 +219,12 @@ class MujocoPlant:
         The foot loads are those of the last tick's contact measurement (the forces that acted
         during the tick), as :meth:`state` reports them; nothing of MuJoCo is in the record.
         """
-        jmap = self.joint_map
-        q = jmap.q_pin(self.data.qpos)
-        v = jmap.v_pin(q, self.data.qvel)
+        converted = self._converted
+        if converted is not None and converted[0] == self._tick:
+            q, v = converted[1], converted[2]  # the step's state() already converted them
+        else:
+            q = self.joint_map.q_pin(self.data.qpos)
+            v = self.joint_map.v_pin(q, self.data.qvel)
         return Measurement(self.time, q, v, self._contacts.normal_force)
 
     # --- stepping ------------------------------------------------------------------------------
@@ -272,6 +277,7 @@ class MujocoPlant:
             kd: holding damping [N m s/rad].
         """
         mujoco.mj_resetData(self.model, self.data)
+        self._converted = None
         self._warnings_seen = 0
         jmap = self.joint_map
         jmap.qpos_mj(q, out=self.data.qpos)

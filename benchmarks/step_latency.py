@@ -7,7 +7,9 @@ step on the third) in MuJoCo and times every control tick of ``BalanceController
 * ``model``: the Pinocchio update (:meth:`RobotModel.update`);
 * ``balance``: feet state, the ICP layer and the stepping logic;
 * ``tasks``, ``assemble``, ``solve``: the QP strategies' task/constraint updates, QP assembly
-  and solver call (absent for ``alpha_split``);
+  and solver call with its checks (absent for ``alpha_split``); ``solver``: the solver's own
+  call within ``solve`` (the floor a faster wrapper cannot go below); ``torques``:
+  ``wrench_qp``'s inverse-dynamics map from the wrenches to the torques;
 * ``strategy``: the whole distribution strategy; ``total``: the whole tick.
 
 For the QP strategies every installed solver of :data:`CANDIDATES` is run; the one with the
@@ -42,7 +44,17 @@ from wbc.sim.runner import prepare_run
 TASKS = Path(__file__).resolve().parents[1] / "tasks"
 STRATEGIES = ("alpha_split", "wrench_qp", "wbc_qp")
 CANDIDATES = ("daqp", "proxqp", "osqp", "quadprog")
-STAGES = ("model", "balance", "tasks", "assemble", "solve", "strategy", "total")
+STAGES = (
+    "model",
+    "balance",
+    "tasks",
+    "assemble",
+    "solve",
+    "solver",
+    "torques",
+    "strategy",
+    "total",
+)
 
 
 def _stats(values: list[float]) -> dict[str, float]:

@@ -49,7 +49,14 @@ def test_cache_rebuilds_only_when_it_has_to() -> None:
     single = cache.get(moved, (True, False))
     assert cache.rebuilds == 3 and single.alpha_facets is None
     swinging = [moved[0], moved[1] + np.array([0.1, 0.05])]
-    assert cache.get(swinging, (True, False)) is single
+    swung = cache.get(swinging, (True, False))
+    assert cache.rebuilds == 3 and swung.sp is single.sp and swung.sz is single.sz
+    # ... but the swing sole's inner polygon follows it (a fresh one, to round-off)
+    fresh = compute_support_geometry(swinging, (True, False), 0.7, 0.01)
+    np.testing.assert_allclose(
+        swung.soles_inner[1].vertices, fresh.soles_inner[1].vertices, atol=1e-15
+    )
+    assert swung.soles_inner[0] is single.soles_inner[0]
     np.testing.assert_allclose(
         single.sp.vertices, ConvexPolygon.hull(moved[0]).vertices, atol=1e-15
     )

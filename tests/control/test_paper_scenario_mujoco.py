@@ -18,6 +18,7 @@ The pushes are the paper's scaled by 0.8 (see the scenario file's header for why
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -29,6 +30,7 @@ from wbc.balance.contact_plan import Phase
 from wbc.balance.geometry import SupportGeometry, compute_support_geometry
 from wbc.balance.polygon import ConvexPolygon
 from wbc.balance.support import sole_corners
+from wbc.config.balance import BalanceParams
 from wbc.config.scenario import load_scenario
 from wbc.control.balance_controller import BalanceController
 from wbc.sim.controllers import BalanceRun
@@ -139,7 +141,10 @@ def test_per_phase_geometry_equals_a_fresh_computation_at_every_tick(trace: Trac
     ticks = len(trace.geometry_error)
     error = max(trace.geometry_error)
     print(f"geometry: {trace.geometry_builds} builds in {ticks} ticks, max error {error:.1e} m")
-    assert max(trace.geometry_error) < 1e-8
+    # Kept while no corner moved more than the tolerance per axis: every vertex (SP, SZ, inner
+    # soles: affine in the corners with unit gain) is then within √2 · tolerance of its place.
+    tolerance = BalanceParams().geometry_tolerance
+    assert max(trace.geometry_error) <= math.sqrt(2.0) * tolerance + 1e-8
     assert trace.geometry_builds < 0.01 * ticks  # hulls only at contact changes (and rarely)
 
 

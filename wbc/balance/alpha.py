@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 
-from wbc.balance.polygon import ConvexPolygon
+from wbc.balance.polygon import ConvexPolygon, as_xy
 from wbc.balance.support import project_on_feet_axis
 
 __all__ = ["alpha_from_beta_gamma", "beta", "gamma", "geometric_alpha", "ray_exit_point"]
@@ -47,19 +47,20 @@ def geometric_alpha(com_xy: np.ndarray, foot0: np.ndarray, foot1: np.ndarray) ->
     """Eq. (16): α from the distances of the COM projection to the feet, shape (2,).
 
     Eq. (16) sums to 1 only when the COM lies on the feet axis; the pair is normalised so that
-    :math:`\alpha_0 + \alpha_1 = 1` always holds (it is unchanged on the axis).
+    :math:`\\alpha_0 + \\alpha_1 = 1` always holds (it is unchanged on the axis).
     """
-    span = float(np.linalg.norm(np.asarray(foot0) - np.asarray(foot1)))
-    a0 = float(np.linalg.norm(np.asarray(com_xy) - foot1)) / span
-    a1 = float(np.linalg.norm(np.asarray(com_xy) - foot0)) / span
+    (cx, cy), (x0, y0), (x1, y1) = as_xy(com_xy), as_xy(foot0), as_xy(foot1)
+    span = math.hypot(x0 - x1, y0 - y1)
+    a0 = math.hypot(cx - x1, cy - y1) / span
+    a1 = math.hypot(cx - x0, cy - y0) / span
     return np.array([a0, a1]) / (a0 + a1)
 
 
 def beta(icp_xy: np.ndarray, foot0: np.ndarray, foot1: np.ndarray) -> np.ndarray:
     """Eq. (17): proximity of the ICP's feet-axis projection to each foot, shape (2,), sums to 1."""
-    p = project_on_feet_axis(icp_xy, foot0, foot1)
-    span = float(np.linalg.norm(np.asarray(foot0) - np.asarray(foot1)))
-    b0 = float(np.linalg.norm(p - foot1)) / span
+    px, py = project_on_feet_axis(icp_xy, foot0, foot1).tolist()
+    (x0, y0), (x1, y1) = as_xy(foot0), as_xy(foot1)
+    b0 = math.hypot(px - x1, py - y1) / math.hypot(x0 - x1, y0 - y1)
     return np.array([b0, 1.0 - b0])
 
 
@@ -71,21 +72,23 @@ def ray_exit_point(
     Solves :math:`o + t d = a + s (b - a)` on each edge for the largest :math:`t > 0` with
     :math:`s \\in [0, 1]`.
     """
-    d = np.asarray(through, float) - np.asarray(origin, float)
-    if float(d @ d) < 1e-24 or polygon.is_degenerate:
+    (ox, oy), (tx, ty) = as_xy(origin), as_xy(through)
+    dx, dy = tx - ox, ty - oy
+    if dx * dx + dy * dy < 1e-24 or polygon.is_degenerate:
         return None
     best_t = None
-    for a, b in polygon.edges():
-        e = b - a
-        denom = d[0] * (-e[1]) - d[1] * (-e[0])
+    vertices = polygon.vertices.tolist()
+    for (ax, ay), (bx, by) in zip(vertices, vertices[1:] + vertices[:1], strict=True):
+        ex, ey = bx - ax, by - ay
+        denom = dx * (-ey) - dy * (-ex)
         if abs(denom) < 1e-15:
             continue
-        r = a - origin
-        t = (r[0] * (-e[1]) - r[1] * (-e[0])) / denom
-        s = (d[0] * r[1] - d[1] * r[0]) / denom
+        rx, ry = ax - ox, ay - oy
+        t = (rx * (-ey) - ry * (-ex)) / denom
+        s = (dx * ry - dy * rx) / denom
         if t > 0.0 and -1e-12 <= s <= 1.0 + 1e-12 and (best_t is None or t > best_t):
             best_t = t
-    return None if best_t is None else origin + best_t * d
+    return None if best_t is None else np.array([ox + best_t * dx, oy + best_t * dy])
 
 
 def gamma(icp_xy: np.ndarray, foot0: np.ndarray, foot1: np.ndarray, sp: ConvexPolygon) -> float:
@@ -97,7 +100,8 @@ def gamma(icp_xy: np.ndarray, foot0: np.ndarray, foot1: np.ndarray, sp: ConvexPo
     bound = ray_exit_point(sp, p, icp_xy)
     if bound is None:
         return 0.0
-    return float(np.linalg.norm(p - icp_xy)) / float(np.linalg.norm(p - bound))
+    (px, py), (ix, iy), (bx, by) = p.tolist(), as_xy(icp_xy), bound.tolist()
+    return math.hypot(px - ix, py - iy) / math.hypot(px - bx, py - by)
 
 
 def _branch(b0: float, gamma_value: float, nearer_left: bool, lam: float) -> float:

@@ -18,7 +18,7 @@ interval of α₀ at a given x off them.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -237,11 +237,27 @@ class GeometryCache:
         if current is None or current.stance != stance:
             return self._build(corners, stance)
         on = np.array(stance)
-        moved = float(np.abs(corners[on] - current.corners_xy[on]).max())
-        if moved <= self.tolerance:
-            return current
+        moved = np.abs(corners - current.corners_xy).max(axis=(1, 2))  # per foot [m]
+        if float(moved[on].max()) <= self.tolerance:
+            if bool(np.all(on)) or float(moved[~on].max()) <= self.tolerance:
+                return current
+            return self._move_released(corners, on)
         refreshed = self._refresh(corners, stance)
         return refreshed if refreshed is not None else self._build(corners, stance)
+
+    def _move_released(self, corners: np.ndarray, on: np.ndarray) -> SupportGeometry:
+        """The current geometry with the released (swing) feet's corners and inner soles at
+        their new place: the support polygon and zone depend on the stance feet only."""
+        current = self.current
+        assert current is not None
+        inner, normals = inner_soles_and_normals(corners, self.cop_margin)
+        soles_inner = tuple(
+            kept if stance else ConvexPolygon.with_normals(v, n)
+            for kept, stance, v, n in zip(current.soles_inner, on, inner, normals, strict=True)
+        )
+        kept_corners = np.where(on[:, None, None], current.corners_xy, corners)
+        self.current = replace(current, corners_xy=kept_corners, soles_inner=soles_inner)
+        return self.current
 
     def _build(self, corners: np.ndarray, stance: tuple[bool, ...]) -> SupportGeometry:
         geometry = compute_support_geometry(corners, stance, self.sz_ratio, self.cop_margin)

@@ -8,13 +8,14 @@ all three. Coordinates are world x, y [m].
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
-__all__ = ["ConvexPolygon", "project_onto_segment"]
+__all__ = ["ConvexPolygon", "as_xy", "project_onto_segment"]
 
 _EPS = 1e-12
 
@@ -26,12 +27,13 @@ def project_onto_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndar
        \\mathrm{proj}(p) = a + s\\,(b - a), \\qquad
        s = \\mathrm{clip}\\left(\\frac{(p-a)\\cdot(b-a)}{|b-a|^2}, 0, 1\\right)
     """
-    ab = b - a
-    denom = float(ab @ ab)
+    (px, py), (ax, ay), (bx, by) = as_xy(p), as_xy(a), as_xy(b)
+    abx, aby = bx - ax, by - ay
+    denom = abx * abx + aby * aby
     if denom < _EPS:
-        return a.copy()
-    s = min(1.0, max(0.0, float((p - a) @ ab) / denom))
-    return a + s * ab
+        return np.array([ax, ay])
+    s = min(1.0, max(0.0, ((px - ax) * abx + (py - ay) * aby) / denom))
+    return np.array([ax + s * abx, ay + s * aby])
 
 
 @dataclass(frozen=True)
@@ -116,6 +118,9 @@ class ConvexPolygon:
         return polygon
 
     # --- queries -------------------------------------------------------------------------------
+    # The queries run on every control tick on polygons of a handful of vertices: they loop over
+    # the edges in Python floats (the rows below, built once per polygon), which for n ≤ 8 is
+    # several times cheaper than the equivalent NumPy calls on (n, 2) arrays.
     @cached_property
     def halfplanes(self) -> tuple[np.ndarray, np.ndarray]:
         """Inward unit edge normals N (n, 2) and offsets c (n,): the distance of p to edge i's
@@ -126,57 +131,83 @@ class ConvexPolygon:
         return normals, np.einsum("ij,ij->i", normals, v)
 
     @cached_property
-    def _segments(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Edge starts a (m, 2), edge vectors ab (m, 2) and 1/|ab|² (m,) (built once)."""
-        v = self.vertices
-        a = v if len(v) > 2 else v[:1]
-        ab = (_next(v) if len(v) > 2 else v[1:]) - a
-        return a, ab, 1.0 / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
-
-    def _line_distances(self, p: np.ndarray) -> np.ndarray:
+    def _halfplane_rows(self) -> list[tuple[float, float, float]]:
+        """:attr:`halfplanes` as rows ``(N_x, N_y, c)`` of Python floats."""
         normals, offsets = self.halfplanes
-        return normals @ p - offsets
+        return [(nx, ny, c) for (nx, ny), c in zip(normals.tolist(), offsets.tolist(), strict=True)]
+
+    @cached_property
+    def _segment_rows(self) -> list[tuple[float, float, float, float, float]]:
+        """Boundary segments as rows ``(a_x, a_y, ab_x, ab_y, 1/|ab|²)`` (one for a segment)."""
+        v = self.vertices.tolist()
+        pairs = list(zip(v, v[1:] + v[:1], strict=True)) if len(v) > 2 else [(v[0], v[-1])]
+        rows = []
+        for (ax, ay), (bx, by) in pairs:
+            abx, aby = bx - ax, by - ay
+            rows.append((ax, ay, abx, aby, 1.0 / max(abx * abx + aby * aby, 1e-300)))
+        return rows
+
+    def _min_line_distance(self, x: float, y: float) -> float:
+        """:math:`\\min_i N_i p - c_i`: > 0 strictly inside a proper polygon."""
+        return min(nx * x + ny * y - c for nx, ny, c in self._halfplane_rows)
+
+    def _nearest_boundary(self, x: float, y: float) -> tuple[float, float, float]:
+        """Closest boundary point (x, y) and its squared distance: the nearest edge projection
+        :math:`a + \\mathrm{clip}((p - a) \\cdot ab / |ab|^2, 0, 1)\\, ab` (first on ties)."""
+        best = (0.0, 0.0, math.inf)
+        for ax, ay, abx, aby, inv in self._segment_rows:
+            s = ((x - ax) * abx + (y - ay) * aby) * inv
+            s = 0.0 if s < 0.0 else (1.0 if s > 1.0 else s)
+            cx, cy = ax + s * abx, ay + s * aby
+            d2 = (cx - x) * (cx - x) + (cy - y) * (cy - y)
+            if d2 < best[2]:
+                best = (cx, cy, d2)
+        return best
 
     def contains(self, p: np.ndarray, tolerance: float = 1e-9) -> bool:
         """True if p (2,) is inside or on the boundary (within ``tolerance`` [m])."""
-        p = np.asarray(p, dtype=float)
-        if not self.is_degenerate and float(self._line_distances(p).min()) >= 0.0:
+        x, y = as_xy(p)
+        if not self.is_degenerate and self._min_line_distance(x, y) >= 0.0:
             return True
-        return self.signed_distance(p) >= -tolerance
+        return self._signed_distance(x, y) >= -tolerance
 
     def boundary_point(self, p: np.ndarray) -> np.ndarray:
         """Closest point of the boundary to p (2,): the nearest of the edge projections."""
-        p = np.asarray(p, dtype=float)
         v = self.vertices
         if len(v) == 1:
             return v[0].copy()
-        a, ab, inv_len2 = self._segments
-        s = np.clip(np.einsum("ij,ij->i", p - a, ab) * inv_len2, 0.0, 1.0)
-        candidates = a + s[:, None] * ab
-        gaps = candidates - p
-        return candidates[np.argmin(np.einsum("ij,ij->i", gaps, gaps))]
+        x, y, _ = self._nearest_boundary(*as_xy(p))
+        return np.array([x, y])
 
     def signed_distance(self, p: np.ndarray) -> float:
         """Distance from p to the boundary [m]: positive inside, negative outside, 0 on it.
 
         A degenerate polygon has no interior: the value is minus the distance to it.
         """
-        p = np.asarray(p, dtype=float)
+        return self._signed_distance(*as_xy(p))
+
+    def _signed_distance(self, x: float, y: float) -> float:
         if not self.is_degenerate:
-            inside = float(self._line_distances(p).min())
+            inside = self._min_line_distance(x, y)
             if inside > 0.0:  # inside a convex polygon: the nearest edge line is the boundary
                 return inside
-        return -float(np.linalg.norm(p - self.boundary_point(p)))
+        if len(self.vertices) == 1:
+            vx, vy = self.vertices[0].tolist()
+            return -math.hypot(x - vx, y - vy)
+        return -math.sqrt(self._nearest_boundary(x, y)[2])
 
     def _strictly_inside(self, p: np.ndarray) -> bool:
-        return bool(float(self._line_distances(p).min()) > 0.0)
+        return self._min_line_distance(*as_xy(p)) > 0.0
 
     def project(self, p: np.ndarray) -> np.ndarray:
         """Euclidean projection of p onto the polygon (p itself when inside) (2,)."""
-        p = np.asarray(p, dtype=float)
-        if not self.is_degenerate and self._strictly_inside(p):
-            return p.copy()
-        return self.boundary_point(p)
+        x, y = as_xy(p)
+        if not self.is_degenerate and self._min_line_distance(x, y) > 0.0:
+            return np.array([x, y])
+        if len(self.vertices) == 1:
+            return self.vertices[0].copy()
+        bx, by, _ = self._nearest_boundary(x, y)
+        return np.array([bx, by])
 
     def shrunk(self, margin: float) -> ConvexPolygon:
         """The inner parallel polygon: points at least ``margin`` [m] inside every edge.
@@ -212,6 +243,14 @@ class ConvexPolygon:
         """The polygon scaled by ``ratio`` about its centroid: :math:`v' = c + r (v - c)`."""
         c = self.centroid
         return ConvexPolygon(c + ratio * (self.vertices - c))
+
+
+def as_xy(p: np.ndarray) -> tuple[float, float]:
+    """A point (2,) as two Python floats."""
+    if isinstance(p, np.ndarray):
+        x, y = p.tolist()
+        return float(x), float(y)
+    return float(p[0]), float(p[1])
 
 
 def _next(v: np.ndarray) -> np.ndarray:

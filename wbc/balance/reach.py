@@ -18,6 +18,8 @@ extension allowed. The height reference is the smallest of these bounds and the 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = ["reachable_com_height"]
@@ -48,12 +50,14 @@ def reachable_com_height(
         bounds the height at its hip–ankle level difference of zero (the lowest the formula gives).
     """
     reach = extension * leg_length
-    bound = np.inf
-    for hip, ankle, on in zip(hips_world, ankles_world, stance, strict=True):
+    bound = math.inf
+    cx, cy, cz = np.asarray(com, float).tolist()
+    tx, ty = np.asarray(target_xy, float).tolist()
+    hips, ankles = np.asarray(hips_world, float).tolist(), np.asarray(ankles_world, float).tolist()
+    for (hx, hy, hz), (ax, ay, az), on in zip(hips, ankles, stance, strict=True):
         if not on:
             continue
-        offset = hip - com
-        d = float(np.linalg.norm(target_xy + offset[:2] - ankle[:2]))
-        vertical = np.sqrt(max(reach * reach - d * d, 0.0))
-        bound = min(bound, float(ankle[2] - offset[2] + vertical))
+        d = math.hypot(tx + (hx - cx) - ax, ty + (hy - cy) - ay)
+        vertical = math.sqrt(max(reach * reach - d * d, 0.0))
+        bound = min(bound, az - (hz - cz) + vertical)
     return bound

@@ -13,16 +13,28 @@ import numpy as np
 
 from wbc.balance.polygon import ConvexPolygon, project_onto_segment
 
-__all__ = ["project_on_feet_axis", "sole_corners", "stability_zone", "support_polygon"]
+__all__ = [
+    "project_on_feet_axis",
+    "sole_corners",
+    "sole_corners_local",
+    "stability_zone",
+    "support_polygon",
+]
 
 
 def sole_corners(
     position_world: np.ndarray, rotation_world: np.ndarray, half_size: tuple[float, float]
 ) -> np.ndarray:
-    """Ground-plane corners (4, 2) [m] of a rectangular sole centred at the sole frame origin."""
-    hx, hy = half_size
-    local = np.array([[hx, hy, 0.0], [-hx, hy, 0.0], [-hx, -hy, 0.0], [hx, -hy, 0.0]])
+    """Ground-plane corners (4, 2) [m] of a rectangular sole centred at the sole frame origin:
+    the x, y of :math:`o + R\\,c` for the local corners c of :func:`sole_corners_local`."""
+    local = sole_corners_local(half_size)
     return (np.asarray(position_world) + local @ np.asarray(rotation_world).T)[:, :2]
+
+
+def sole_corners_local(half_size: tuple[float, float]) -> np.ndarray:
+    """Corners (4, 3) [m] of a rectangular sole in its own frame, counter-clockwise."""
+    hx, hy = half_size
+    return np.array([[hx, hy, 0.0], [-hx, hy, 0.0], [-hx, -hy, 0.0], [hx, -hy, 0.0]])
 
 
 def support_polygon(corners_per_foot: list[np.ndarray], in_contact: list[bool]) -> ConvexPolygon:

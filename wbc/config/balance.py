@@ -61,8 +61,12 @@ class BalanceParams(Record):
         geometry_tolerance: the support geometry (SP, SZ, inner soles, realisable α) is kept
             as it is until a stance sole's corner moves more than this [m]
             (:class:`wbc.balance.geometry.GeometryCache`; 0: refreshed whenever a stance foot
-            moved, equal to a fresh computation to round-off; 5e-5 already turned the
-            exo12 wbc_qp preset's 3-step recovery into a 2-step one).
+            moved, equal to a fresh computation to round-off). In MuJoCo a loaded stance sole's
+            corners creep by a median 1.3 µm per 1 ms tick (exo12 wbc_qp preset), so with 0
+            the geometry is refreshed on every tick; 1e-5 m (1/1000 of the default COP margin)
+            skips most refreshes. The exo12 wbc_qp preset's push 3 sits at a bifurcation: a
+            geometry error of 3e-5 m (or the push scaled by 1.001) turns its 3-step recovery
+            into a 2-step one.
         step_limits: reachable step box.
     """
 
@@ -82,5 +86,5 @@ class BalanceParams(Record):
     k_rot: NonNegativeFloat = 800.0
     d_rot: NonNegativeFloat = 80.0
     g: PositiveFloat = 9.81
-    geometry_tolerance: NonNegativeFloat = 0.0
+    geometry_tolerance: NonNegativeFloat = 1e-5
     step_limits: StepLimits = Field(default_factory=StepLimits)

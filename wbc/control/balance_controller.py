@@ -22,7 +22,7 @@ import pinocchio as pin
 
 from wbc.balance.contact_plan import ContactPlan, Phase
 from wbc.balance.layer import BalanceLayer, BalanceOutput, FeetState
-from wbc.balance.support import sole_corners
+from wbc.balance.support import sole_corners_local
 from wbc.config.balance import BalanceParams
 from wbc.config.failure import FailurePolicyParams
 from wbc.config.stepping import SteppingParams
@@ -72,6 +72,7 @@ class BalanceController:
         self.layer = BalanceLayer(model.mass, balance)
         self.stepping = SteppingLogic(model.mass * self.layer.params.g, stepping)
         self.half_size = model.robot.sole_half_size()
+        self._local_corners = sole_corners_local(self.half_size)
         # Per leg: the hip joint (first of the chain) and the ankle joint (last but one: the two
         # ankle axes meet at one point on both robots), and the straight leg's hip–ankle length.
         self._leg_joints = [self._hip_and_ankle(foot) for foot in range(len(model.leg_v))]
@@ -110,11 +111,14 @@ class BalanceController:
 
     def feet_state(self) -> FeetState:
         """Feet and leg joints from the model's kinematics, with the current stance flags."""
-        placements = self.model.sole_placements_world
-        centers = np.array([p.translation[:2] for p in placements])
-        corners = tuple(sole_corners(p.translation, p.rotation, self.half_size) for p in placements)
-        yaw = np.array([np.arctan2(p.rotation[1, 0], p.rotation[0, 0]) for p in placements])
-        oMi = self.model.data.oMi
+        model = self.model
+        positions, rotations = model.sole_positions, model.sole_rotations
+        centers = positions[:, :2].copy()
+        # Each sole's corners: (R c_local + o)_xy, all feet at once (sole_corners, batched).
+        corners_3d = self._local_corners @ rotations.transpose(0, 2, 1) + positions[:, None, :]
+        corners = tuple(corners_3d[:, :, :2])
+        yaw = np.arctan2(rotations[:, 1, 0], rotations[:, 0, 0])
+        oMi = model.data.oMi
         hips = np.array([oMi[h].translation for h, _ in self._leg_joints])
         ankles = np.array([oMi[a].translation for _, a in self._leg_joints])
         return FeetState(
@@ -201,7 +205,7 @@ class BalanceController:
         balance = self.layer.update(
             t, model.com, model.vcom, feet, model.base_rotation, model.base_omega_world
         )
-        sole_positions = np.array([p.translation for p in model.sole_placements_world])
+        sole_positions = model.sole_positions.copy()
         contacts = self.stepping.update(
             t, self.layer.plan, measurement.foot_normal_forces, sole_positions, feet.yaw
         )

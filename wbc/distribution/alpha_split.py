@@ -34,7 +34,7 @@ from wbc.balance.geometry import alpha_interval
 from wbc.balance.layer import BalanceOutput
 from wbc.balance.polygon import ConvexPolygon
 from wbc.config.tasks import SwingFootTaskParams
-from wbc.distribution.contact_dynamics import torques_for_contact_wrenches
+from wbc.distribution.contact_dynamics import ContactTorqueMap
 from wbc.distribution.cop_allocation import allocate_cops, cop_of_wrench, realizable_alpha_range
 from wbc.distribution.foot_motion import STANCE_HOLD_GAINS, desired_foot_accelerations
 from wbc.distribution.strategy import StrategyResult
@@ -89,6 +89,7 @@ class AlphaSplit:
     realizable_alpha: bool = True
     min_alpha: float = 0.1
     name: str = "alpha_split"
+    _torque_map: ContactTorqueMap | None = field(default=None, init=False, repr=False)
 
     def compute(
         self, model: RobotModel, balance: BalanceOutput, contacts: ContactPlan
@@ -112,12 +113,15 @@ class AlphaSplit:
             # friction to hold it (one slid 12 cm in MuJoCo after a step).
             alpha[0] = min(1.0 - self.min_alpha, max(self.min_alpha, alpha[0]))
             alpha[1] = 1.0 - alpha[0]
-        sole_positions = np.array([p.translation for p in model.sole_placements_world])
+        sole_positions = model.sole_positions
         wrenches = foot_wrenches_from_com_wrench(
             balance.w_act, alpha, model.com, sole_positions, soles
         )
         accelerations = desired_foot_accelerations(
             model, contacts, self.hold_gains, self.swing_gains
         )
-        tau, _ = torques_for_contact_wrenches(model, contacts.stance, wrenches, accelerations)
+        torque_map = self._torque_map
+        if torque_map is None or torque_map.model is not model:
+            torque_map = self._torque_map = ContactTorqueMap(model, len(contacts.stance))
+        tau, _ = torque_map.solve(contacts.stance, wrenches, accelerations)
         return StrategyResult(tau=tau, wrench_feet_world=wrenches, alpha=alpha)

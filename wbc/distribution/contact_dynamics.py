@@ -24,10 +24,72 @@ accelerate themselves.
 from __future__ import annotations
 
 import numpy as np
+from scipy.linalg import lapack
 
 from wbc.model.robot_model import RobotModel
 
-__all__ = ["torques_for_contact_wrenches"]
+__all__ = ["ContactTorqueMap", "torques_for_contact_wrenches"]
+
+
+class ContactTorqueMap:
+    """The system above for one robot model, its arrays allocated once.
+
+    The constant block :math:`-S^T` is written at construction; each call refills M, h, the sole
+    Jacobians and drifts in place and solves the Tikhonov-damped normal equations
+    :math:`(A^T A + W)\\,x = A^T b` by a Cholesky factorisation (LAPACK ``dposv``; the matrix is
+    symmetric positive definite for W > 0 on the torques and a full-column-rank A, and a general
+    solve is used should the factorisation fail).
+
+    Args:
+        model: the robot model whose current state (M, h, sole Jacobians and drifts, v) each
+            call reads.
+        n_feet: number of feet constrained.
+        regularization: weight of :math:`\\lVert\\tau\\rVert^2` in the damped solve [-].
+    """
+
+    def __init__(self, model: RobotModel, n_feet: int, regularization: float = 1e-8) -> None:
+        self.model = model
+        nv = model.nv
+        self._joints = np.asarray(model.actuated_v)
+        nj = len(self._joints)
+        self.nv, self.nj, self.n_feet = nv, nj, n_feet
+        self._A = np.zeros((nv + 6 * n_feet, nv + nj))
+        self._A[self._joints, nv + np.arange(nj)] = -1.0  # -S^T
+        self._b = np.zeros(nv + 6 * n_feet)
+        self._N = np.zeros((nv + nj, nv + nj))
+        self._rhs = np.zeros(nv + nj)
+        self._diagonal = np.arange(nv, nv + nj), np.arange(nv, nv + nj)
+        self.regularization = regularization
+
+    def solve(
+        self,
+        stance: tuple[bool, ...],
+        wrenches: np.ndarray,
+        foot_accelerations: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Torques (nj,) and accelerations (nv,) (see :func:`torques_for_contact_wrenches`)."""
+        model, nv, A, b = self.model, self.nv, self._A, self._b
+        joints = self._joints
+        A[:nv, :nv] = model.M
+        np.negative(model.h, out=b[:nv])
+        b[joints] -= model.joint_damping * model.v[joints]  # viscous joint friction of the plant
+        for i in range(self.n_feet):
+            jacobian = model.J_soles[i]
+            if stance[i]:
+                b[:nv] += jacobian.T @ wrenches[i]
+            rows = slice(nv + 6 * i, nv + 6 * i + 6)
+            A[rows, :nv] = jacobian
+            np.subtract(foot_accelerations[i], model.sole_drifts[i], out=b[rows])
+        # Tikhonov-damped solve: near a singular leg (straight knee) the exact solution asks for
+        # unbounded torques; a small weight on the torques keeps them finite there and changes
+        # nothing measurable elsewhere.
+        N = np.matmul(A.T, A, out=self._N)
+        N[self._diagonal] += self.regularization
+        np.matmul(A.T, b, out=self._rhs)
+        _, solution, info = lapack.dposv(N, self._rhs)
+        if info != 0:  # not positive definite (a rank-deficient A): a general solve
+            solution = np.linalg.solve(N, self._rhs)
+        return solution[nv:], solution[:nv]
 
 
 def torques_for_contact_wrenches(
@@ -37,7 +99,8 @@ def torques_for_contact_wrenches(
     foot_accelerations: np.ndarray,
     regularization: float = 1e-8,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Torques (nj,) and accelerations (nv,) of the system above.
+    """Torques (nj,) and accelerations (nv,) of the system above (a one-off
+    :class:`ContactTorqueMap`; the strategies keep one).
 
     Args:
         model: updated robot model (M, h, sole Jacobians and drifts).
@@ -47,26 +110,5 @@ def torques_for_contact_wrenches(
             every foot is constrained (stance feet usually to ~0).
         regularization: weight of :math:`\\lVert\\tau\\rVert^2` in the damped solve [-].
     """
-    nv = model.nv
-    joints = model.actuated_v
-    nj = len(joints)
-    n_feet = len(stance)
-    A = np.zeros((nv + 6 * n_feet, nv + nj))
-    b = np.zeros(nv + 6 * n_feet)
-    A[:nv, :nv] = model.M
-    A[joints, nv + np.arange(nj)] = -1.0  # -S^T
-    b[:nv] = -model.h
-    b[joints] -= model.joint_damping * model.v[joints]  # viscous joint friction of the plant
-    for i in range(n_feet):
-        if stance[i]:
-            b[:nv] += model.J_soles[i].T @ wrenches[i]
-        rows = slice(nv + 6 * i, nv + 6 * i + 6)
-        A[rows, :nv] = model.J_soles[i]
-        b[rows] = foot_accelerations[i] - model.sole_drifts[i]
-    # Tikhonov-damped solve: near a singular leg (straight knee) the exact solution asks for
-    # unbounded torques; a small weight on the torques keeps them finite there and changes
-    # nothing measurable elsewhere.
-    W = np.zeros(nv + nj)
-    W[nv:] = regularization
-    solution = np.linalg.solve(A.T @ A + np.diag(W), A.T @ b)
-    return solution[nv:], solution[:nv]
+    solver = ContactTorqueMap(model, len(stance), regularization)
+    return solver.solve(stance, wrenches, foot_accelerations)

@@ -25,8 +25,6 @@ from wbc.balance.polygon import ConvexPolygon
 
 __all__ = ["allocate_cops", "cop_of_wrench", "realizable_alpha_range"]
 
-_I2 = np.eye(2)
-
 
 def cop_of_wrench(wrench_com: np.ndarray, com: np.ndarray) -> np.ndarray:
     """Ground (z = 0) COP (2,) [m] of a wrench (force, moment about the COM ``com``)."""
@@ -60,8 +58,13 @@ def allocate_cops(
         return nearest
     k = len(loaded)
     shares = np.asarray(alpha, float)[loaded]
-    P = np.kron(np.outer(shares, shares), _I2) + regularization * np.eye(2 * k)
-    a = np.kron(shares, target) + regularization * nearest[loaded].reshape(-1)
+    # P = (s sᵀ) ⊗ I₂ + ε I and a = s ⊗ p^d + ε Π(p^d), written out (np.kron is slow on 2 × 2).
+    outer = np.multiply.outer(shares, shares)
+    P = np.zeros((2 * k, 2 * k))
+    P[0::2, 0::2] = outer
+    P[1::2, 1::2] = outer
+    P.flat[:: 2 * k + 1] += regularization
+    a = (shares[:, None] * target).reshape(-1) + regularization * nearest[loaded].reshape(-1)
     planes = [soles[i].halfplanes for i in loaded]
     C = np.zeros((sum(len(c) for _, c in planes), 2 * k))
     row = 0

@@ -639,5 +639,11 @@ class InverseDynamicsFormulation:
             dv=x[layout.slice("dv")].copy(),
             wrench_feet_world=x[wrench_start:].reshape(-1, 6).copy(),
             solution=solution,
-            timings={"tasks": t1 - t0, "assemble": t2 - t1, "solve": t3 - t2},
+            # "solver": the solver's own call(s), within "solve" (the rest: checks, copies)
+            timings={
+                "tasks": t1 - t0,
+                "assemble": t2 - t1,
+                "solve": t3 - t2,
+                "solver": solution.solve_time,
+            },
         )

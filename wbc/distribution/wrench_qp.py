@@ -57,7 +57,7 @@ from wbc.balance.layer import BalanceOutput
 from wbc.config.cone import ConeParams
 from wbc.config.tasks import SwingFootTaskParams, WrenchQpTasks
 from wbc.constraints.contact_wrench_cone import make_cones, update_cones
-from wbc.distribution.contact_dynamics import torques_for_contact_wrenches
+from wbc.distribution.contact_dynamics import ContactTorqueMap
 from wbc.distribution.foot_motion import STANCE_HOLD_GAINS, desired_foot_accelerations
 from wbc.distribution.strategy import StrategyResult
 from wbc.exceptions import InfeasibleProblem
@@ -123,6 +123,7 @@ class WrenchQp:
     name: str = "wrench_qp"
     max_iter: int | None = None
     time_limit: float | None = None
+    _torque_map: ContactTorqueMap | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.solver = resolve_solver(self.solver)
@@ -231,13 +232,22 @@ class WrenchQp:
         accelerations = desired_foot_accelerations(
             model, contacts, self.hold_gains, self.swing_gains
         )
-        tau, _ = torques_for_contact_wrenches(model, contacts.stance, wrenches, accelerations)
+        torque_map = self._torque_map
+        if torque_map is None or torque_map.model is not model:
+            torque_map = self._torque_map = ContactTorqueMap(model, len(contacts.stance))
+        tau, _ = torque_map.solve(contacts.stance, wrenches, accelerations)
         clipped = np.clip(tau, -self.limits, self.limits)
         if np.any(clipped != tau):
             self.clipped_ticks += 1
         applied = vertical_shares(wrenches, alpha)
         t4 = time.perf_counter()
-        timings = {"tasks": t1 - t0, "assemble": t2 - t1, "solve": t3 - t2, "torques": t4 - t3}
+        timings = {
+            "tasks": t1 - t0,
+            "assemble": t2 - t1,
+            "solve": t3 - t2,
+            "solver": solution.solve_time,  # the solver's own call, within "solve"
+            "torques": t4 - t3,
+        }
         return StrategyResult(
             tau=clipped, wrench_feet_world=wrenches, alpha=applied, timings=timings
         )

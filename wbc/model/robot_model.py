@@ -33,6 +33,8 @@ class RobotModel:
         vcom: COM velocity, world (3,) [m/s].
         J_com: COM Jacobian (3, nv).
         sole_placements_world: sole frame placements (pin.SE3), foot order.
+        sole_positions: their origins, world (n_feet, 3) [m].
+        sole_rotations: their orientations, sole to world (n_feet, 3, 3).
         J_soles: sole Jacobians, LOCAL_WORLD_ALIGNED, shape (n_feet, 6, nv).
         sole_drifts: :math:`\\dot J v` of each sole (classical acceleration at
             :math:`\\dot v = 0`), LOCAL_WORLD_ALIGNED, shape (n_feet, 6).
@@ -96,6 +98,8 @@ class RobotModel:
         self.J_soles = np.zeros((len(SOLE_FRAMES), 6, self.nv))
         self.sole_drifts = np.zeros((len(SOLE_FRAMES), 6))
         self.sole_twists = np.zeros((len(SOLE_FRAMES), 6))
+        self.sole_positions = np.zeros((len(SOLE_FRAMES), 3))
+        self.sole_rotations = np.zeros((len(SOLE_FRAMES), 3, 3))
         self._zero_a = np.zeros(self.nv)
         self.q = pin.neutral(self.model)
         self.v = np.zeros(self.nv)
@@ -133,6 +137,9 @@ class RobotModel:
         self.J_com[:] = data.Jcom
         self.A_G[:] = data.Ag  # computeAllTerms runs ccrba: Ag, hg about the COM, world axes
         self.sole_placements_world = [data.oMf[f] for f in self.sole_frame_ids]
+        for k, placement in enumerate(self.sole_placements_world):
+            self.sole_positions[k] = placement.translation
+            self.sole_rotations[k] = placement.rotation
         self.base_rotation = data.oMi[1].rotation.copy()
         self.base_omega_world = self.base_rotation @ v[3:6]
         for k, fid in enumerate(self.sole_frame_ids):

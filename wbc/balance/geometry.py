@@ -24,7 +24,7 @@ from functools import cached_property
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
-from wbc.balance.polygon import ConvexPolygon
+from wbc.balance.polygon import ConvexPolygon, as_xy
 from wbc.balance.support import stability_zone, support_polygon
 
 __all__ = [
@@ -97,14 +97,16 @@ def alpha_interval(facets: np.ndarray | None, target: np.ndarray) -> tuple[float
     """
     if facets is None:
         return None
-    rhs = -(facets[:, 3] + facets[:, :2] @ np.asarray(target, float))
-    n_alpha = facets[:, 2]
-    flat = np.abs(n_alpha) < 1e-12
-    if np.any(rhs[flat] < -1e-9):
-        return None
-    up, down = n_alpha > 1e-12, n_alpha < -1e-12
-    hi = min(1.0, float(np.min(rhs[up] / n_alpha[up]))) if up.any() else 1.0
-    lo = max(0.0, float(np.max(rhs[down] / n_alpha[down]))) if down.any() else 0.0
+    x, y = as_xy(target)
+    lo, hi = 0.0, 1.0
+    for n_x, n_y, n_alpha, b in facets.tolist():  # a dozen facets: Python floats are cheaper
+        rhs = -(b + (n_x * x + n_y * y))
+        if n_alpha > 1e-12:
+            hi = min(hi, rhs / n_alpha)
+        elif n_alpha < -1e-12:
+            lo = max(lo, rhs / n_alpha)
+        elif rhs < -1e-9:
+            return None
     if lo > hi + 1e-9:
         return None
     return lo, max(lo, hi)

@@ -247,9 +247,8 @@ class ConvexPolygon:
 
 def as_xy(p: np.ndarray) -> tuple[float, float]:
     """A point (2,) as two Python floats."""
-    if isinstance(p, np.ndarray):
-        x, y = p.tolist()
-        return float(x), float(y)
+    if type(p) is np.ndarray and p.dtype == np.float64:
+        return p.tolist()  # type: ignore[no-any-return]  # two Python floats
     return float(p[0]), float(p[1])
 
 

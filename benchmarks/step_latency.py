@@ -7,7 +7,7 @@ step on the third) in MuJoCo and times every control tick of ``BalanceController
 * ``model``: the Pinocchio update (:meth:`RobotModel.update`);
 * ``balance``: feet state, the ICP layer and the stepping logic;
 * ``tasks``, ``assemble``, ``solve``: the QP strategies' task/constraint updates, QP assembly
-  and solver call with its checks (absent for ``alpha_split``); ``solver``: the solver's own
+  and solver call with its checks (absent for ``alpha_split``); ``solver_call``: the solver's own
   call within ``solve`` (the floor a faster wrapper cannot go below); ``torques``:
   ``wrench_qp``'s inverse-dynamics map from the wrenches to the torques;
 * ``strategy``: the whole distribution strategy; ``total``: the whole tick.

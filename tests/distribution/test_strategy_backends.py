@@ -145,12 +145,12 @@ def test_wrench_qp_backend_is_kept_warm_and_reset(solver: str) -> None:
 def test_results_carry_stage_timings(priority: str) -> None:
     strategy, args = _wbc_qp(EXACT, priority)
     timings = strategy.compute(*args).timings
-    assert set(timings) == {"tasks", "assemble", "solve", "solver"}
+    assert set(timings) == {"tasks", "assemble", "solve", "solver_call"}
     assert all(0.0 <= t < 1.0 for t in timings.values())
-    assert timings["solver"] <= timings["solve"]  # the solver's own call is part of the stage
+    assert timings["solver_call"] <= timings["solve"]  # the solver's own call is part of the stage
     inputs = make_inputs("exo12", single_support=True)
     wrench = WrenchQp(inputs.model, solver=EXACT)
     timings = wrench.compute(inputs.model, inputs.balance, inputs.contacts).timings
-    assert set(timings) == {"tasks", "assemble", "solve", "solver", "torques"}
+    assert set(timings) == {"tasks", "assemble", "solve", "solver_call", "torques"}
     assert all(0.0 <= t < 1.0 for t in timings.values())
-    assert timings["solver"] <= timings["solve"]
+    assert timings["solver_call"] <= timings["solve"]

@@ -644,6 +644,6 @@ class InverseDynamicsFormulation:
                 "tasks": t1 - t0,
                 "assemble": t2 - t1,
                 "solve": t3 - t2,
-                "solver": solution.solve_time,
+                "solver_call": solution.solve_time,
             },
         )

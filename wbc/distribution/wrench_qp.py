@@ -245,7 +245,7 @@ class WrenchQp:
             "tasks": t1 - t0,
             "assemble": t2 - t1,
             "solve": t3 - t2,
-            "solver": solution.solve_time,  # the solver's own call, within "solve"
+            "solver_call": solution.solve_time,  # the solver's own call, within "solve"
             "torques": t4 - t3,
         }
         return StrategyResult(

@@ -50,7 +50,7 @@ STAGES = (
     "tasks",
     "assemble",
     "solve",
-    "solver",
+    "solver_call",
     "torques",
     "strategy",
     "total",

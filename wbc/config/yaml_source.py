@@ -6,8 +6,13 @@ and list item, by key path (``("pushes", 0, "body")``), so that any later stage 
 mistake as ``tasks/stand.yaml:12: pushes[0].forse: unknown key; ...`` with
 :meth:`ConfigSource.error`. Beyond PyYAML's safe loader it rejects a key written twice in one
 mapping, keeps keys as written (``on:`` stays the string ``"on"``), reads YAML 1.2 floats
-(``1e-3``) as numbers, and refuses aliases that expand to more than
-:data:`MAX_EXPANDED_VALUES` values (a few hundred bytes can otherwise expand to billions).
+(``1e-3``) as numbers, and cannot be made to hang or crash: it reads at most
+:data:`MAX_FILE_BYTES`, refuses aliases that expand to more than :data:`MAX_EXPANDED_VALUES`
+values (a few hundred bytes can otherwise expand to billions) and nesting deeper than
+:data:`MAX_NESTING_DEPTH` (aliases expanded), and reports in one located line what PyYAML would
+raise as a traceback or read silently as something else: control characters (NUL, BEL, ESC, ...),
+YAML 1.1 base-60 and leading-zero octal numbers (``duration: 1:00`` is 60, ``substeps: 010``
+is 8), and scalars its constructors cannot convert (``!!int abc``, a 5,000-digit integer).
 """
 
 from __future__ import annotations
@@ -24,13 +29,45 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from wbc.exceptions import ConfigError
 
-__all__ = ["MAX_EXPANDED_VALUES", "ConfigSource", "KeyPath", "format_key_path", "load_yaml"]
+__all__ = [
+    "MAX_EXPANDED_VALUES",
+    "MAX_FILE_BYTES",
+    "MAX_NESTING_DEPTH",
+    "ConfigSource",
+    "KeyPath",
+    "format_key_path",
+    "load_yaml",
+]
 
 KeyPath = tuple[str | int, ...]
 """Location of a value in a document: mapping keys (``str``) and list indices (``int``)."""
 
-MAX_EXPANDED_VALUES = 100_000
-"""Most values a document may hold once its aliases are expanded."""
+MAX_EXPANDED_VALUES = 10_000
+"""Most values (scalars, lists and mappings) a document may hold once its aliases are expanded.
+The largest shipped scenario holds about 300; PyYAML's pure-Python reader takes 20-40 µs a
+value, so 10,000 values read in well under a second where the earlier cap of 100,000 took 2-4 s
+(and a 600-byte alias bomb expands to billions)."""
+
+MAX_NESTING_DEPTH = 32
+"""Most levels of lists and mappings inside each other, aliases expanded. The deepest value of a
+scenario is 5 levels down (``controller.constraints.contact_wrench_cone.mu``); 32 leaves room for
+any schema while keeping the recursion of PyYAML's composer, of this loader, of pydantic and of
+the message renderer far below Python's limit (1,000 frames: 1,000 nested brackets overflowed
+it)."""
+
+MAX_FILE_BYTES = 1_000_000
+"""Largest file read [bytes]. The largest shipped scenario is a few kilobytes; the cap bounds the
+time and memory of reading (``wbc validate /dev/zero`` would otherwise never end)."""
+
+_CONTROL_NAMES = (
+    *("NUL", "SOH", "STX", "ETX", "EOT", "ENQ", "ACK", "BEL", "BS", "HT", "LF", "VT"),
+    *("FF", "CR", "SO", "SI", "DLE", "DC1", "DC2", "DC3", "DC4", "NAK", "SYN", "ETB"),
+    *("CAN", "EM", "SUB", "ESC", "FS", "GS", "RS", "US"),
+)  # the C0 control characters' abbreviations, U+0000 to U+001F
+_CONTROL_IN_VALUE = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\x7f-\x9f]")  # "\e" etc.
+_SEXAGESIMAL = re.compile(r"^[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?$")
+_OCTAL = re.compile(r"^[-+]?0[0-7_]+$")
+_INT_TAG, _FLOAT_TAG = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
 
 _PLAIN_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_-]*$")
 _MAX_ALLOWED_SHOWN = 40
@@ -51,6 +88,16 @@ def format_key_path(key_path: KeyPath) -> str:
 
 def _one_line(text: str) -> str:
     return re.sub(r"\s*[\r\n]+\s*", " ", text).strip()
+
+
+def _character_name(char: str) -> str:
+    """``U+001B (ESC)``; ``U+FFFE`` for a character without a short name."""
+    code = ord(char)
+    if code < len(_CONTROL_NAMES):
+        return f"U+{code:04X} ({_CONTROL_NAMES[code]})"
+    if code == 0x7F:
+        return "U+007F (DEL)"
+    return f"U+{code:04X}"
 
 
 @dataclass(frozen=True)
@@ -113,15 +160,41 @@ class _LineLoader(yaml.SafeLoader):
         self.name = name
         self.lines: dict[KeyPath, int] = {}
         self._built: dict[int, Any] = {}  # node id -> value (an alias reuses it)
-        self._sizes: dict[int, int] = {}  # node id -> values it holds, aliases expanded
+        self._sizes: dict[int, tuple[int, int]] = {}  # node id -> (values, depth), aliases expanded
+        self._depth = 0  # nesting of the node being composed
+        self._composed = 0  # nodes composed so far (aliases not expanded)
+
+    def compose_node(self, parent: Node | None, index: object) -> Node:
+        """PyYAML's composer (recursive), stopping beyond :data:`MAX_NESTING_DEPTH` levels or
+        :data:`MAX_EXPANDED_VALUES` nodes."""
+        self._depth += 1
+        self._composed += 1
+        try:
+            message = None
+            if self._depth > MAX_NESTING_DEPTH:
+                message = f"lists and mappings nested more than {MAX_NESTING_DEPTH} levels deep"
+            elif self._composed > MAX_EXPANDED_VALUES:
+                message = f"holds more than {MAX_EXPANDED_VALUES} values"
+            if message is not None:
+                line = self.peek_event().start_mark.line + 1
+                raise ConfigSource(Path(self.name), {(): line}).error((), message)
+            return super().compose_node(parent, index)  # type: ignore[no-any-return]
+        finally:
+            self._depth -= 1
 
     def fail(self, node: Node, key_path: KeyPath, message: str) -> ConfigError:
         return ConfigSource(Path(self.name), {key_path: node.start_mark.line + 1}).error(
             key_path, message
         )
 
-    def size(self, node: Node, active: frozenset[int] = frozenset()) -> int:
-        """Values below ``node`` with aliases expanded (memoised); a cycle is an error."""
+    def size(self, node: Node, active: frozenset[int] = frozenset()) -> tuple[int, int]:
+        """``(values, depth)`` below ``node`` with aliases expanded (memoised); a scalar is
+        ``(1, 0)``. A cycle, too many values or too deep a nesting is an error at the first node
+        (in document order) that has it.
+
+        The recursion follows the composed tree (at most :data:`MAX_NESTING_DEPTH` deep): an
+        alias comes after its anchor in the document, so its node is already memoised.
+        """
         if id(node) in active:
             raise self.fail(node, (), "recursive YAML alias")
         if id(node) not in self._sizes:
@@ -131,8 +204,64 @@ class _LineLoader(yaml.SafeLoader):
                 children = [child for pair in node.value for child in pair]
             elif isinstance(node, SequenceNode):
                 children = list(node.value)
-            self._sizes[id(node)] = 1 + sum(self.size(child, inner) for child in children)
+            values, depth = 1, 0
+            for child in children:
+                child_values, child_depth = self.size(child, inner)
+                values, depth = values + child_values, max(depth, child_depth + 1)
+            if values > MAX_EXPANDED_VALUES:  # the smallest node too big: where aliases pile up
+                raise self.fail(
+                    node,
+                    (),
+                    f"holds more than {MAX_EXPANDED_VALUES} values once its aliases are expanded",
+                )
+            if depth >= MAX_NESTING_DEPTH:
+                raise self.fail(
+                    node,
+                    (),
+                    f"its aliases expand to lists and mappings nested more than "
+                    f"{MAX_NESTING_DEPTH} levels deep",
+                )
+            self._sizes[id(node)] = (values, depth)
         return self._sizes[id(node)]
+
+    def scalar(self, node: ScalarNode, key_path: KeyPath) -> Any:
+        """The value of a scalar: PyYAML's safe constructors, refusing YAML 1.1's surprises."""
+        text = str(node.value)
+        if node.tag in (_INT_TAG, _FLOAT_TAG) and node.style is None:
+            kind = "base-60 (sexagesimal)" if _SEXAGESIMAL.match(text) else None
+            if kind is None and node.tag == _INT_TAG and _OCTAL.match(text):
+                kind = "octal"
+            if kind is not None:
+                value = self.construct_object(node, deep=True)
+                raise self.fail(
+                    node,
+                    key_path,
+                    f"{text} is a YAML 1.1 {kind} number, read as {value!r}; write the number "
+                    f"you mean in decimal, or quote it ('{text}') for a text",
+                )
+        try:
+            value = self.construct_object(node, deep=True)
+        except yaml.YAMLError:
+            raise  # an unknown tag: reported as PyYAML words it
+        except Exception:  # PyYAML's constructors raise anything on bad text (KeyError, ...)
+            shown = repr(text[:40]) + ("..." if len(text) > 40 else "")
+            tag = str(node.tag).replace("tag:yaml.org,2002:", "!!")
+            long = tag == "!!int" and len(text) > 40  # Python reads at most 4,300 digits
+            digits = f" (an integer of {len(text)} characters)" if long else ""
+            raise self.fail(node, key_path, f"cannot read {shown} as {tag}{digits}") from None
+        if isinstance(value, str):
+            self.check_text(node, key_path, value)
+        return value
+
+    def check_text(self, node: Node, key_path: KeyPath, text: str) -> None:
+        """Refuse a control character written as an escape (``"\\e"``) in a key or value."""
+        found = _CONTROL_IN_VALUE.search(text)
+        if found is not None:
+            raise self.fail(
+                node,
+                key_path,
+                f"control character {_character_name(found.group())} in a text; remove it",
+            )
 
     def build(self, node: Node, key_path: KeyPath) -> Any:
         """The plain value of ``node`` at ``key_path``."""
@@ -145,7 +274,9 @@ class _LineLoader(yaml.SafeLoader):
             for index, item in enumerate(node.value):
                 self.lines[(*key_path, index)] = item.start_mark.line + 1
                 value.append(self.build(item, (*key_path, index)))
-        else:  # scalars and explicitly tagged nodes: PyYAML's safe constructors
+        elif isinstance(node, ScalarNode):
+            value = self.scalar(node, key_path)
+        else:  # explicitly tagged collections (!!set, !!omap): PyYAML's safe constructors
             value = self.construct_object(node, deep=True)
         self._built[id(node)] = value
         return value
@@ -158,6 +289,7 @@ class _LineLoader(yaml.SafeLoader):
             if not isinstance(key_node, ScalarNode):
                 raise self.fail(key_node, key_path, "a key must be a plain name")
             key, line = str(key_node.value), key_node.start_mark.line + 1
+            self.check_text(key_node, key_path, key)
             if key in first:
                 raise self.fail(
                     key_node, (*key_path, key), f"duplicate key; first defined on line {first[key]}"
@@ -208,7 +340,13 @@ def load_yaml(path: str | Path, *, mapping: bool = False) -> tuple[Any, ConfigSo
     """
     name = str(path)
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        with Path(path).open("rb") as stream:
+            raw = stream.read(MAX_FILE_BYTES + 1)
+        if len(raw) > MAX_FILE_BYTES:
+            raise ConfigError(
+                f"{name}: larger than {MAX_FILE_BYTES} bytes; a scenario is a few kilobytes"
+            )
+        text = raw.decode("utf-8")
     except FileNotFoundError:
         raise ConfigError(f"{name}: no such file") from None
     except IsADirectoryError:
@@ -217,16 +355,21 @@ def load_yaml(path: str | Path, *, mapping: bool = False) -> tuple[Any, ConfigSo
         raise ConfigError(f"{name}: not a UTF-8 text file ({exc.reason})") from None
     except OSError as exc:
         raise ConfigError(f"{name}: cannot read: {exc.strerror or exc}") from None
+    bad = yaml.reader.Reader.NON_PRINTABLE.search(text)
+    if bad is not None:
+        line = text.count("\n", 0, bad.start()) + 1
+        column = bad.start() - (text.rfind("\n", 0, bad.start()) + 1) + 1
+        raise ConfigError(
+            f"{name}:{line}: control character {_character_name(bad.group())} at column "
+            f"{column}; YAML allows only tabs, line breaks and printable characters"
+        )
     loader = _LineLoader(text, name)
     try:
         root = loader.get_single_node()
         data = None
         if root is not None:
             loader.lines[()] = root.start_mark.line + 1
-            if loader.size(root) > MAX_EXPANDED_VALUES:
-                raise loader.fail(
-                    root, (), f"its aliases expand to more than {MAX_EXPANDED_VALUES} values"
-                )
+            loader.size(root)
             data = loader.build(root, ())
     except yaml.YAMLError as exc:
         raise _syntax_error(name, exc) from None

@@ -137,7 +137,7 @@ controller:
         (
             WBC_QP.replace("mu: 0.7", "mu: 0"),
             "mu:",
-            "controller.constraints.contact_wrench_cone.mu: expected a number > 0, got 0",
+            "controller.constraints.contact_wrench_cone.mu: expected a number > 0 and <= 2, got 0",
         ),
         (
             WBC_QP.replace("strategy: wbc_qp", "strategy: alpha_split"),

@@ -213,7 +213,8 @@ def test_relative_path_is_shown_as_given(tmp_path: Path, monkeypatch: pytest.Mon
 def test_wrong_type_states_what_was_expected(tmp_path: Path) -> None:
     path = write(tmp_path, VALID.replace("period: 0.002", "period: fast"))
     assert load_error(path) == (
-        f"{path}:{line_of(path, 'period:')}: control.period: expected a number > 0, got 'fast'"
+        f"{path}:{line_of(path, 'period:')}: control.period: expected a number > 0 and <= 0.01, "
+        "got 'fast'"
     )
 
 
@@ -224,7 +225,7 @@ def test_wrong_type_states_what_was_expected(tmp_path: Path) -> None:
             "substeps: 4",
             "substeps: 1.5",
             "substeps:",
-            "control.substeps: expected an integer >= 1, got 1.5",
+            "control.substeps: expected an integer >= 1 and <= 100, got 1.5",
         ),
         ("every: 10", "every: 0", "every:", "log.every: expected an integer >= 1, got 0"),
         ("kp: 600", 'kp: "600"', "kp:", "controller.kp: expected a number >= 0, got '600'"),
@@ -251,7 +252,7 @@ def test_wrong_type_states_what_was_expected(tmp_path: Path) -> None:
             "period: 0.002",
             "period:",
             "period:",
-            "control.period: expected a number > 0, got an empty value",
+            "control.period: expected a number > 0 and <= 0.01, got an empty value",
         ),
     ],
 )

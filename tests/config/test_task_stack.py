@@ -465,7 +465,7 @@ WBC_TASKS = (
             "{mu: 0.0, n_facets: 8}",
             "mu:",
             "controller.constraints.contact_wrench_cone.mu",
-            "expected a number > 0, got 0.0",
+            "expected a number > 0 and <= 2, got 0.0",
         ),
         (
             WRENCH,
@@ -473,7 +473,7 @@ WBC_TASKS = (
             "{mu: -0.3}",
             "mu:",
             "controller.constraints.contact_wrench_cone.mu",
-            "expected a number > 0, got -0.3",
+            "expected a number > 0 and <= 2, got -0.3",
         ),
         (
             WBC,
@@ -481,7 +481,7 @@ WBC_TASKS = (
             "{mu: 0.5, n_facets: 2}",
             "n_facets:",
             "controller.constraints.contact_wrench_cone.n_facets",
-            "expected an integer >= 3, got 2",
+            "expected an integer >= 3 and <= 32, got 2",
         ),
         (
             WBC,
@@ -489,7 +489,7 @@ WBC_TASKS = (
             "{mu: 0.5, n_facets: 4.5}",
             "n_facets:",
             "controller.constraints.contact_wrench_cone.n_facets",
-            "expected an integer >= 3, got 4.5",
+            "expected an integer >= 3 and <= 32, got 4.5",
         ),
         (
             WRENCH,

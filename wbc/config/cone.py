@@ -4,18 +4,31 @@
 
 from __future__ import annotations
 
-from wbc.config.fields import Bool, NonNegativeFloat, PositiveFloat, Record, integer, number
+from wbc.config.fields import Bool, NonNegativeFloat, Record, integer, number
 
-__all__ = ["ConeParams"]
+__all__ = ["MAX_FACETS", "MAX_FRICTION", "ConeParams"]
+
+MAX_FRICTION = 2.0
+"""Largest friction coefficient μ [-]. Dry friction between a sole and a floor stays below about
+1.5 (rubber on dry concrete is about 1; the plant's ground is 1); a larger μ asks for tangential
+forces no ground gives, and a huge one makes the friction rows of the QP ill-conditioned."""
+
+MAX_FACETS = 32
+"""Most facets of the friction pyramid. The inner pyramid of n facets keeps cos(π/n) of the
+cone's friction (0.92 at 8, 0.995 at 32); each facet is one QP row per foot, and 100,000 facets
+aborted the process inside the solver's C++ code."""
 
 
 class ConeParams(Record):
     """Contact wrench cone of each foot: COP inside the sole, friction pyramid, minimum force.
 
     Attributes:
-        mu: friction coefficient [-] (> 0).
-        n_facets: facets of the friction pyramid (>= 3), an inner approximation.
-        f_min: minimum normal force of a stance foot [N].
+        mu: friction coefficient [-], 0 < μ <= :data:`MAX_FRICTION` (2: beyond any real sole).
+        n_facets: facets of the friction pyramid, an inner approximation, 3 to
+            :data:`MAX_FACETS` (32: within 0.5 % of the cone).
+        f_min: minimum normal force of a stance foot [N]; at most half the robot's weight
+            (both feet of a double stance carry m g between them), checked once the robot is
+            loaded (:func:`wbc.model.checks.check_scenario`).
         yaw_moment: bound the yaw moment (Caron et al. 2015) or leave it free.
         cop_margin: the COP rows use the sole shrunk by this much on every side [m]. With the
             full sole the QP put both feet's COPs on their front edges during the paper's push
@@ -25,8 +38,8 @@ class ConeParams(Record):
             foot of a wide stance slid and the robot stepped again and fell (0 <= s < 0.5).
     """
 
-    mu: PositiveFloat = 0.7
-    n_facets: integer(ge=3) = 4
+    mu: number(gt=0, le=MAX_FRICTION) = 0.7
+    n_facets: integer(ge=3, le=MAX_FACETS) = 4
     f_min: NonNegativeFloat = 5.0
     yaw_moment: Bool = True
     cop_margin: NonNegativeFloat = 0.01

@@ -2,10 +2,11 @@
 
 Scalars are *strict*: YAML already types numbers, booleans and strings, so ``period: fast`` or
 ``kp: "800"`` is a mistake to report, not a value to coerce (an integer is accepted where a float
-is expected). Floats are finite. Bounds are ``annotated_types`` constraints on the field, and each
-field type carries the words that describe it, so a mistake reads ``expected a number > 0, got
-'fast'`` without re-walking annotations: the type's own wrap validator turns pydantic's error at
-that value into a :data:`CONFIG_ERROR_TYPE` error with that text.
+is expected). Numbers are finite and at most :data:`MAX_MAGNITUDE` in magnitude. Bounds are
+``annotated_types`` constraints on the field, and each field type carries the words that describe
+it, so a mistake reads ``expected a number > 0, got 'fast'`` without re-walking annotations: the
+type's own wrap validator turns pydantic's error at that value into a :data:`CONFIG_ERROR_TYPE`
+error with that text.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from typing import Annotated, Any, ClassVar, Union
 
 from annotated_types import Ge, Gt, Le, Lt
 from pydantic import (
+    AfterValidator,
     BaseModel,
     ConfigDict,
     Discriminator,
@@ -32,6 +34,14 @@ CONFIG_ERROR_TYPE = "wbc_config"
 ``key_path`` (below the error's location), ``allowed`` and ``allowed_label``."""
 
 _MAX_VALUE_CHARS = 50
+
+MAX_MAGNITUDE = 1e9
+"""Largest magnitude of any number in a configuration. The largest real quantities are far
+below it (pushes of a few kN, task weights of 1e4, gains of 1e3, a run of an hour); beyond it a
+number is a typing mistake, and it breaks what uses it: ``1e308`` overflowed to inf in the QP's
+squared costs and hung ProxQP (``f_min``), overflowed the tick count (``duration``,
+``settle_time``) or the stance IK (``stance.width``); and an integer above 2**31 does not fit
+the C ``int`` of a solver's settings (``max_iter``)."""
 
 
 def config_value_error(
@@ -90,6 +100,23 @@ def expect(description: str) -> WrapValidator:
     return WrapValidator(wrap)
 
 
+def _check_magnitude(value: float) -> float:
+    """Refuse a number above :data:`MAX_MAGNITUDE` in magnitude."""
+    if abs(value) > MAX_MAGNITUDE:
+        raise config_value_error(
+            f"{render(value)} is out of range; numbers in a scenario are at most "
+            f"{MAX_MAGNITUDE:g} in magnitude"
+        )
+    return value
+
+
+def _bounds(table: Iterable[tuple[type, str, float | None]], noun: str) -> tuple[list[Any], str]:
+    """The ``annotated_types`` bounds given in ``table`` and the words for them."""
+    given = [(kind, f"{op} {bound:g}", bound) for kind, op, bound in table if bound is not None]
+    text = f"{noun} " + " and ".join(words for _, words, _ in given)
+    return [kind(bound) for kind, _, bound in given], text.strip()
+
+
 def number(
     *,
     gt: float | None = None,
@@ -99,17 +126,21 @@ def number(
 ) -> Any:
     """A finite float field with bounds, e.g. ``number(gt=0)`` ("a number > 0")."""
     table = ((Gt, ">", gt), (Ge, ">=", ge), (Lt, "<", lt), (Le, "<=", le))
-    given = [(kind, f"{op} {bound:g}", bound) for kind, op, bound in table if bound is not None]
-    text = "a number " + " and ".join(words for _, words, _ in given)
-    bounds = [kind(bound) for kind, _, bound in given]
-    return Annotated[float, Strict(), Field(allow_inf_nan=False), *bounds, expect(text.strip())]
+    bounds, text = _bounds(table, "a number")
+    return Annotated[
+        float,
+        Strict(),
+        Field(allow_inf_nan=False),
+        *bounds,
+        AfterValidator(_check_magnitude),
+        expect(text),
+    ]
 
 
-def integer(*, ge: int | None = None) -> Any:
-    """An integer field with a lower bound, e.g. ``integer(ge=1)`` ("an integer >= 1")."""
-    if ge is None:
-        return Annotated[int, Strict(), expect("an integer")]
-    return Annotated[int, Strict(), Ge(ge), expect(f"an integer >= {ge}")]
+def integer(*, ge: int | None = None, le: int | None = None) -> Any:
+    """An integer field with bounds, e.g. ``integer(ge=1)`` ("an integer >= 1")."""
+    bounds, text = _bounds(((Ge, ">=", ge), (Le, "<=", le)), "an integer")
+    return Annotated[int, Strict(), *bounds, AfterValidator(_check_magnitude), expect(text)]
 
 
 Float = number()
@@ -226,6 +257,7 @@ def tagged_union(key: str, members: Mapping[str, type[Record]], default: str | N
 
 __all__ = [
     "CONFIG_ERROR_TYPE",
+    "MAX_MAGNITUDE",
     "Bool",
     "Float",
     "Fraction",

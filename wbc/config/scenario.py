@@ -36,6 +36,8 @@ from wbc.config.fields import (
     Vector3,
     config_value_error,
     expect,
+    integer,
+    number,
     tagged_union,
 )
 from wbc.config.strategies import BalanceControllerConfig, WbcQpConfig
@@ -43,6 +45,11 @@ from wbc.config.validation import validate
 from wbc.config.yaml_source import ConfigSource, load_yaml
 
 __all__ = [
+    "MAX_CONTROL_PERIOD",
+    "MAX_ICP_GAIN_PERIOD",
+    "MAX_PHYSICS_STEPS",
+    "MAX_RUN_TICKS",
+    "MAX_SUBSTEPS",
     "ControlConfig",
     "ControllerConfig",
     "FallConfig",
@@ -57,12 +64,52 @@ __all__ = [
 
 _TIME_TOLERANCE = 1e-9  # [s] so that start + duration == scenario duration is not rejected
 
+MAX_CONTROL_PERIOD = 0.01
+"""Longest control period [s], hence also the longest physics step (``period / substeps``).
+
+Both robots' MuJoCo contacts have the default soft-contact time constant of 0.02 s
+(``solref``); MuJoCo needs a physics step of at most half of it and otherwise silently softens
+the contact to twice the step (its ``refsafe``), so a longer step simulates another ground. A
+torque held over a longer control tick acts open loop over that whole contact transient, and
+the paper's ICP feedback (eq. 8, K_ICP = 100 1/s) sampled every Δt behaves as
+:math:`e_{k+1} \\approx (1 - K_{ICP}\\,\\Delta t)\\,e_k`, which overshoots beyond
+:math:`K_{ICP}\\,\\Delta t = 1`, i.e. Δt = 0.01 s (see :data:`MAX_ICP_GAIN_PERIOD`). A period of
+0.3 s was accepted and its integration artefact reported as a fall."""
+
+MAX_ICP_GAIN_PERIOD = 1.0
+"""Largest :math:`K_{ICP}\\,\\Delta t` [-] of a balance controller (``controller.icp.k_icp`` times
+``control.period``): the sampled ICP error :math:`e_{k+1} \\approx (1 - K_{ICP}\\,\\Delta t)\\,e_k`
+changes sign every tick beyond 1 and diverges beyond 2."""
+
+MAX_SUBSTEPS = 100
+"""Most physics steps per control tick. At the default 1 ms period that is a 10 µs physics step,
+five times finer than anything these contacts need (MuJoCo's 1-2 ms already resolves their
+20 ms time constant); each step costs 7-15 µs, so more only slow the run down (``substeps:
+1000000000`` ran for ten minutes and ignored Ctrl-C)."""
+
+MAX_RUN_TICKS = 1_000_000
+"""Most control ticks of a run, settling included (``(settle_time + duration) / period``). A tick
+costs 1.5-4 ms of wall time, so a million is half an hour to an hour; beyond that the duration
+or the period is a mistake (``duration: 1e308`` overflowed the tick count)."""
+
+MAX_PHYSICS_STEPS = 10_000_000
+"""Most MuJoCo steps of a run, settling included (run ticks times ``substeps``): at 7-15 µs a
+step, ten million are a few minutes of physics alone."""
+
 
 class ControlConfig(Record):
-    """Control loop timing: ``period`` [s]; ``substeps`` physics steps per period."""
+    """Control loop timing.
 
-    period: PositiveFloat = 0.001
-    substeps: PositiveInt = 1
+    Attributes:
+        period: control period Δt [s], 0 < Δt <= :data:`MAX_CONTROL_PERIOD` (0.01 s: half the
+            robots' 20 ms contact time constant, and K_ICP Δt <= 1 at the paper's gain; see
+            there). The physics step ``period / substeps`` is no longer.
+        substeps: physics steps per period, 1 to :data:`MAX_SUBSTEPS` (100: a 10 µs physics
+            step at 1 kHz, finer than these contacts need).
+    """
+
+    period: number(gt=0, le=MAX_CONTROL_PERIOD) = 0.001
+    substeps: integer(ge=1, le=MAX_SUBSTEPS) = 1
 
     @property
     def physics_timestep(self) -> float:
@@ -181,6 +228,64 @@ class Scenario(Record):
         if robots is not None and value not in robots:
             raise config_value_error(f"{value!r} is not a robot", allowed=robots)
         return value
+
+    @model_validator(mode="after")
+    def _check_ticks(self, info: ValidationInfo) -> Scenario:
+        """At least one control tick; at most :data:`MAX_RUN_TICKS` ticks and
+        :data:`MAX_PHYSICS_STEPS` physics steps with settling; K_ICP Δt bounded."""
+        source = (info.context or {}).get("source")
+        written = source.lines if isinstance(source, ConfigSource) else {}
+        period, settle = self.control.period, self.stance.settle_time
+        substeps = self.control.substeps
+        if self.duration < period * (1.0 - 1e-9):
+            if ("control", "period") in written:
+                message, key = (
+                    f"{period:g} s is longer than the scenario's duration {self.duration:g} s: "
+                    "no control tick would run",
+                    ("control", "period"),
+                )
+            else:
+                message, key = (
+                    f"{self.duration:g} s is shorter than one control period "
+                    f"(control.period: {period:g} s): no control tick would run",
+                    ("duration",),
+                )
+            raise config_value_error(message, key_path=key)
+        ticks = (settle + self.duration) / period
+        if ticks > MAX_RUN_TICKS:
+            key = ("stance", "settle_time") if settle > self.duration else ("duration",)
+            raise config_value_error(
+                f"{settle:g} s of settling and {self.duration:g} s of scenario at a {period:g} s "
+                f"control period are {ticks:.4g} control ticks; a run takes at most "
+                f"{MAX_RUN_TICKS}",
+                key_path=key,
+            )
+        if ticks * substeps > MAX_PHYSICS_STEPS:
+            raise config_value_error(
+                f"{substeps} physics steps in each of {ticks:.4g} control ticks (duration and "
+                f"settling) are {ticks * substeps:.4g} physics steps; a run takes at most "
+                f"{MAX_PHYSICS_STEPS}",
+                key_path=("control", "substeps"),
+            )
+        icp = getattr(self.controller, "icp", None)
+        if icp is not None and icp.k_icp * period > MAX_ICP_GAIN_PERIOD:
+            product = f"is {icp.k_icp * period:.3g} > {MAX_ICP_GAIN_PERIOD:g}: the sampled ICP "
+            product += "feedback overshoots every tick"
+            if ("control", "period") in written:
+                message, key = (
+                    f"{period:g} s times controller.icp.k_icp {icp.k_icp:g} 1/s {product}; "
+                    f"allowed: control.period <= {MAX_ICP_GAIN_PERIOD / icp.k_icp:g} s for this "
+                    "gain",
+                    ("control", "period"),
+                )
+            else:
+                message, key = (
+                    f"{icp.k_icp:g} 1/s times control.period {period:g} s {product}; allowed: "
+                    f"k_icp <= {MAX_ICP_GAIN_PERIOD / period:g} 1/s at this period",
+                    ("controller", "icp", "k_icp"),
+                )
+            raise config_value_error(message, key_path=key)
+        return self
 
     @model_validator(mode="after")
     def _check_pushes_and_attach_source(self, info: ValidationInfo) -> Scenario:

@@ -9,9 +9,17 @@ of a file keeps its default record.
 
 from __future__ import annotations
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
-from wbc.config.fields import Bool, Name, NonNegativeFloat, NonNegativeInt, Record, Section
+from wbc.config.fields import (
+    Bool,
+    Name,
+    NonNegativeFloat,
+    NonNegativeInt,
+    Record,
+    Section,
+    config_value_error,
+)
 
 __all__ = [
     "AccelerationRegularizationParams",
@@ -170,8 +178,22 @@ class WrenchQpRegularizationParams(Record):
     weight: NonNegativeFloat = 1.0e-6
 
 
+def _no_objective_error(objectives: list[str]) -> Exception:
+    """The error of a stack whose objectives all have weight 0."""
+    return config_value_error(
+        "no active objective: every task that keeps the robot up has weight 0 (the "
+        "regularisations alone let it collapse); give one of them a weight > 0",
+        allowed=objectives,
+        allowed_label="objectives",
+    )
+
+
 class WrenchQpTasks(Section, strategy="wrench_qp", kind="task"):
-    """Tasks of ``strategy: wrench_qp`` (one QP over the feet's contact wrenches)."""
+    """Tasks of ``strategy: wrench_qp`` (one QP over the feet's contact wrenches).
+
+    At least one objective (``wrench`` or ``alpha``) has a weight > 0: with both at 0 the QP
+    only keeps the wrenches small and the robot collapses.
+    """
 
     wrench: WrenchTaskParams = Field(default_factory=WrenchTaskParams)
     alpha: AlphaTaskParams = Field(default_factory=AlphaTaskParams)
@@ -179,10 +201,24 @@ class WrenchQpTasks(Section, strategy="wrench_qp", kind="task"):
         default_factory=WrenchQpRegularizationParams
     )
 
+    @model_validator(mode="after")
+    def _check_objective(self) -> WrenchQpTasks:
+        """Refuse a stack with no active objective."""
+        if self.wrench.weight == 0 and self.alpha.weight == 0:
+            raise _no_objective_error(["wrench", "alpha"])
+        return self
+
 
 class WbcQpTasks(Section, strategy="wbc_qp", kind="task"):
     """Task stack of ``strategy: wbc_qp`` (inverse dynamics over accelerations, wrenches,
-    torques), in the order the builder adds them."""
+    torques), in the order the builder adds them.
+
+    At least one objective that keeps the robot up has a weight > 0: ``com``, ``cop``,
+    ``angular_momentum``, ``base_orientation``, ``posture``, or ``foot_contact`` with
+    ``hard: false`` (a hard contact is a constraint, not an objective). The regularisations only
+    keep their variables small, and ``swing_foot`` acts during a step only: with every objective
+    at 0 the QP lets the robot collapse.
+    """
 
     com: ComTaskParams = Field(default_factory=ComTaskParams)
     cop: CopTaskParams = Field(default_factory=CopTaskParams)
@@ -200,3 +236,14 @@ class WbcQpTasks(Section, strategy="wbc_qp", kind="task"):
     acceleration_regularization: AccelerationRegularizationParams = Field(
         default_factory=AccelerationRegularizationParams
     )
+
+    @model_validator(mode="after")
+    def _check_objective(self) -> WbcQpTasks:
+        """Refuse a stack with no active objective."""
+        tasks = ("com", "cop", "angular_momentum", "base_orientation", "posture")
+        active = [name for name in tasks if getattr(self, name).weight > 0]
+        if not self.foot_contact.hard and self.foot_contact.weight > 0:
+            active.append("foot_contact")
+        if not active:
+            raise _no_objective_error([*tasks, "foot_contact (hard: false)"])
+        return self

@@ -168,15 +168,17 @@ def test_run_unknown_frame_is_config_error(
 ) -> None:
     text = WBC_QP.replace("frame: pelvis", "frame: torso")
     path = _write(tmp_path, text)
-    assert main(["validate", str(path)]) == 0  # frames need the robot model: checked by run
-    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
-    err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1
     line = _line_of(text, "frame: torso")
-    assert f"{path}:{line}: controller.tasks.base_orientation.frame: 'torso' is not a frame" in err
-    assert "fixed to its root body" in err
-    assert "pelvis" in err  # the frames fixed to the root body are listed ...
-    assert "left_sole" not in err  # ... not the others, which base_orientation cannot orient
+    for command in (["validate", str(path)], ["run", str(path), "--out", str(tmp_path / "out")]):
+        assert main(command) == 2  # validate loads the robot model for frames too
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1
+        assert (
+            f"{path}:{line}: controller.tasks.base_orientation.frame: 'torso' is not a frame"
+        ) in err
+        assert "fixed to its root body" in err
+        assert "pelvis" in err  # the frames fixed to the root body are listed ...
+        assert "left_sole" not in err  # ... not the others, which base_orientation cannot orient
     assert not (tmp_path / "out").exists()  # nothing ran
 
 

@@ -64,14 +64,32 @@ def _load(path: str) -> Scenario:
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
+    """Check each file as ``run`` would, short of simulating: the schema, then what needs the
+    robot (:func:`wbc.model.checks.check_scenario`: bodies, frames, soles, the stance IK).
+    Every file is reported, ``ok`` on stdout or its one-line error on stderr; exit 2 if any
+    is bad."""
+    from wbc.model.checks import check_scenario
+    from wbc.model.robot import Robot, load_robot
+
+    robots: dict[str, Robot] = {}
+    bad = 0
     for path in args.files:
-        scenario = _load(path)
+        try:
+            scenario = _load(path)
+            if scenario.robot not in robots:
+                robots[scenario.robot] = load_robot(scenario.robot)
+            check_scenario(scenario, robots[scenario.robot])
+        except (ConfigError, ModelError) as exc:
+            print(f"wbc: error: {exc}", file=sys.stderr, flush=True)
+            bad += 1
+            continue
         print(
             f"{path}: ok ({scenario.robot}, {scenario.duration:g} s, "
             f"{len(scenario.pushes)} push{'es' if len(scenario.pushes) != 1 else ''}, "
-            f"controller {scenario.controller.type})"
+            f"controller {scenario.controller.type})",
+            flush=True,
         )
-    return 0
+    return EXIT_USAGE if bad else 0
 
 
 def _cmd_run(args: argparse.Namespace) -> int:

@@ -12,6 +12,7 @@ error with that text.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping
+from datetime import date
 from typing import Annotated, Any, ClassVar, Union
 
 from annotated_types import Ge, Gt, Le, Lt
@@ -67,6 +68,8 @@ def render(value: object) -> str:
         return "true" if value else "false"
     if isinstance(value, str):
         return repr(value[:_MAX_VALUE_CHARS]) + ("..." if len(value) > _MAX_VALUE_CHARS else "")
+    if isinstance(value, date):  # YAML reads 2026-01-01 as a date
+        return f"the date {value.isoformat()}"
     if isinstance(value, Mapping | BaseModel):
         return "a mapping"
     if isinstance(value, list | tuple):

@@ -253,14 +253,14 @@ class _LineLoader(yaml.SafeLoader):
             self.check_text(node, key_path, value)
         return value
 
-    def check_text(self, node: Node, key_path: KeyPath, text: str) -> None:
+    def check_text(self, node: Node, key_path: KeyPath, text: str, what: str = "text") -> None:
         """Refuse a control character written as an escape (``"\\e"``) in a key or value."""
         found = _CONTROL_IN_VALUE.search(text)
         if found is not None:
             raise self.fail(
                 node,
                 key_path,
-                f"control character {_character_name(found.group())} in a text; remove it",
+                f"control character {_character_name(found.group())} in a {what}; remove it",
             )
 
     def build(self, node: Node, key_path: KeyPath) -> Any:
@@ -289,7 +289,7 @@ class _LineLoader(yaml.SafeLoader):
             if not isinstance(key_node, ScalarNode):
                 raise self.fail(key_node, key_path, "a key must be a plain name")
             key, line = str(key_node.value), key_node.start_mark.line + 1
-            self.check_text(key_node, key_path, key)
+            self.check_text(key_node, key_path, key, what="key")
             if key in first:
                 raise self.fail(
                     key_node, (*key_path, key), f"duplicate key; first defined on line {first[key]}"
@@ -319,6 +319,9 @@ def _syntax_error(name: str, exc: yaml.YAMLError) -> ConfigError:
     problem = exc.problem or exc.context or "invalid YAML"
     if exc.context and exc.problem and exc.problem.startswith("but "):
         problem = f"{exc.context} {exc.problem}"  # "expected X but found Y"
+    if exc.context and "duplicate anchor" in exc.context and exc.context_mark is not None:
+        anchor = exc.context.split(";")[0]  # "found duplicate anchor 'x'; first occurrence"
+        problem = f"{anchor} (first defined on line {exc.context_mark.line + 1})"
     where = f"{name}:{mark.line + 1}" if mark is not None else name
     return ConfigError(_one_line(f"{where}: YAML syntax error: {problem}"))
 

@@ -1,0 +1,4 @@
+# expect: wbc: error: {file}:4: control.period: expected a number > 0 and <= 0.01, got 'fast'
+robot: exo12
+duration: 1.0
+control: {period: fast}

@@ -1,4 +1,4 @@
-# expect: wbc: error: {file}:35: lists and mappings nested more than 32 levels deep
+# expect: wbc: error: {file}:36: lists and mappings nested more than 32 levels deep
 robot: exo12
 duration: 1.0
 level:

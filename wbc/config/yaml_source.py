@@ -25,6 +25,7 @@ from types import MappingProxyType
 from typing import Any
 
 import yaml
+from yaml.events import MappingStartEvent, SequenceStartEvent
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from wbc.exceptions import ConfigError
@@ -161,13 +162,14 @@ class _LineLoader(yaml.SafeLoader):
         self.lines: dict[KeyPath, int] = {}
         self._built: dict[int, Any] = {}  # node id -> value (an alias reuses it)
         self._sizes: dict[int, tuple[int, int]] = {}  # node id -> (values, depth), aliases expanded
-        self._depth = 0  # nesting of the node being composed
+        self._depth = 0  # lists and mappings around the node being composed
         self._composed = 0  # nodes composed so far (aliases not expanded)
 
     def compose_node(self, parent: Node | None, index: object) -> Node:
-        """PyYAML's composer (recursive), stopping beyond :data:`MAX_NESTING_DEPTH` levels or
-        :data:`MAX_EXPANDED_VALUES` nodes."""
-        self._depth += 1
+        """PyYAML's composer (recursive), stopping beyond :data:`MAX_NESTING_DEPTH` levels of
+        lists and mappings or :data:`MAX_EXPANDED_VALUES` nodes."""
+        collection = self.check_event(SequenceStartEvent, MappingStartEvent)
+        self._depth += collection
         self._composed += 1
         try:
             message = None
@@ -180,7 +182,7 @@ class _LineLoader(yaml.SafeLoader):
                 raise ConfigSource(Path(self.name), {(): line}).error((), message)
             return super().compose_node(parent, index)  # type: ignore[no-any-return]
         finally:
-            self._depth -= 1
+            self._depth -= collection
 
     def fail(self, node: Node, key_path: KeyPath, message: str) -> ConfigError:
         return ConfigSource(Path(self.name), {key_path: node.start_mark.line + 1}).error(
@@ -188,9 +190,9 @@ class _LineLoader(yaml.SafeLoader):
         )
 
     def size(self, node: Node, active: frozenset[int] = frozenset()) -> tuple[int, int]:
-        """``(values, depth)`` below ``node`` with aliases expanded (memoised); a scalar is
-        ``(1, 0)``. A cycle, too many values or too deep a nesting is an error at the first node
-        (in document order) that has it.
+        """``(values, levels of lists and mappings)`` of ``node``, aliases expanded (memoised);
+        a scalar is ``(1, 0)``. A cycle, too many values or too deep a nesting is an error at
+        the first node (in document order) that has it.
 
         The recursion follows the composed tree (at most :data:`MAX_NESTING_DEPTH` deep): an
         alias comes after its anchor in the document, so its node is already memoised.
@@ -207,14 +209,15 @@ class _LineLoader(yaml.SafeLoader):
             values, depth = 1, 0
             for child in children:
                 child_values, child_depth = self.size(child, inner)
-                values, depth = values + child_values, max(depth, child_depth + 1)
+                values, depth = values + child_values, max(depth, child_depth)
+            depth += isinstance(node, MappingNode | SequenceNode)
             if values > MAX_EXPANDED_VALUES:  # the smallest node too big: where aliases pile up
                 raise self.fail(
                     node,
                     (),
                     f"holds more than {MAX_EXPANDED_VALUES} values once its aliases are expanded",
                 )
-            if depth >= MAX_NESTING_DEPTH:
+            if depth > MAX_NESTING_DEPTH:
                 raise self.fail(
                     node,
                     (),

@@ -16,7 +16,18 @@ from wbc.config.fields import (
     number,
 )
 
-__all__ = ["BalanceParams", "StepLimits"]
+__all__ = ["MAX_GRAVITY", "MAX_STEP_TIME", "BalanceParams", "StepLimits"]
+
+MAX_STEP_TIME = 5.0
+"""Longest minimal step time t_s of eq. (7) [s]. Eq. (7) extrapolates the ICP error by
+:math:`e^{\\omega_0 t_s}`, about 3e7 at 5 s for exo12 (ω₀ ≈ 3.4 1/s): a step planned that far
+ahead is no step (the paper's t_s is 1 s, a human step 0.3-1 s), and beyond ~200 s
+``math.exp`` overflows in the middle of a run."""
+
+MAX_GRAVITY = 30.0
+"""Largest gravity g of the ICP layer [m/s²]: above any planet's surface gravity (Jupiter's is
+24.8 m/s²; the plant's is 9.81); with ω₀ = √(g/z) it also keeps :math:`e^{\\omega_0 t_s}` of
+eq. (7) finite."""
 
 
 class StepLimits(Record):
@@ -39,7 +50,8 @@ class BalanceParams(Record):
 
     Attributes:
         k_icp: ICP gain :math:`K_{ICP}` of eq. (8) [1/s] (paper: 100).
-        t_s: minimal step time of eq. (7) [s] (paper: 1).
+        t_s: minimal step time of eq. (7) [s] (paper: 1), at most :data:`MAX_STEP_TIME` (5 s:
+            eq. (7)'s extrapolation e^(ω₀ t_s) is then already 3e7).
         sz_ratio: SZ = SP scaled by this about its centroid (paper: 70 %).
         alpha_law: ``beta_gamma`` (§4.2, the paper's) or ``geometric`` (eq. 16).
         lam: λ < 0 of §4.2, convergence of α to 1 near the SP boundary.
@@ -57,7 +69,7 @@ class BalanceParams(Record):
             COM is over the ICP (exo12's standing knee bend of 0.7 rad is κ = 0.94).
         max_lowering: the most the COM height may be lowered for the legs' reach [m].
         k_rot, d_rot: trunk orientation PD of :math:`W_{dyn}` [N m/rad, N m s/rad].
-        g: gravity [m/s²].
+        g: gravity [m/s²], at most :data:`MAX_GRAVITY` (30: above any planet's).
         geometry_tolerance: the support geometry (SP, SZ, inner soles, realisable α) is kept
             as it is until a stance sole's corner moves more than this [m]
             (:class:`wbc.balance.geometry.GeometryCache`; 0: refreshed whenever a stance foot
@@ -67,7 +79,7 @@ class BalanceParams(Record):
     """
 
     k_icp: PositiveFloat = 100.0
-    t_s: PositiveFloat = 1.0
+    t_s: number(gt=0, le=MAX_STEP_TIME) = 1.0
     sz_ratio: Fraction = 0.7
     alpha_law: Literal["beta_gamma", "geometric"] = "beta_gamma"
     lam: number(lt=0) = -5.0
@@ -81,6 +93,6 @@ class BalanceParams(Record):
     max_lowering: NonNegativeFloat = 0.12
     k_rot: NonNegativeFloat = 800.0
     d_rot: NonNegativeFloat = 80.0
-    g: PositiveFloat = 9.81
+    g: number(gt=0, le=MAX_GRAVITY) = 9.81
     geometry_tolerance: NonNegativeFloat = 0.0
     step_limits: StepLimits = Field(default_factory=StepLimits)

@@ -235,12 +235,16 @@ class _LineLoader(yaml.SafeLoader):
             if kind is None and node.tag == _INT_TAG and _OCTAL.match(text):
                 kind = "octal"
             if kind is not None:
-                value = self.construct_object(node, deep=True)
+                try:
+                    read = f", read as {self.construct_object(node, deep=True)!r}"
+                except ValueError:  # more digits than Python converts
+                    read = ""
+                shown = text if len(text) <= 40 else text[:40] + "..."
                 raise self.fail(
                     node,
                     key_path,
-                    f"{text} is a YAML 1.1 {kind} number, read as {value!r}; write the number "
-                    f"you mean in decimal, or quote it ('{text}') for a text",
+                    f"{shown} is a YAML 1.1 {kind} number{read}; write the number you mean in "
+                    f"decimal, or quote it ('{shown}') for a text",
                 )
         try:
             value = self.construct_object(node, deep=True)
@@ -252,6 +256,9 @@ class _LineLoader(yaml.SafeLoader):
             long = tag == "!!int" and len(text) > 40  # Python reads at most 4,300 digits
             digits = f" (an integer of {len(text)} characters)" if long else ""
             raise self.fail(node, key_path, f"cannot read {shown} as {tag}{digits}") from None
+        if isinstance(value, int) and value.bit_length() > 63:  # 0xfff...: no setting's size
+            shown = repr(text[:40]) + ("..." if len(text) > 40 else "")
+            raise self.fail(node, key_path, f"{shown} is an integer of more than 64 bits")
         if isinstance(value, str):
             self.check_text(node, key_path, value)
         return value

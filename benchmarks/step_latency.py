@@ -27,6 +27,7 @@ Run::
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import sys
 import time
@@ -85,6 +86,9 @@ def _run(robot: str, strategy: str, seconds: float, solver: str | None) -> dict[
     controller = runner.controller
     samples: dict[str, list[float]] = {stage: [] for stage in STAGES}
     clock = time.perf_counter
+    # As the runner does: the setup's objects out of the collector's reach during the loop.
+    gc.collect()
+    gc.freeze()
     ticks = round(min(seconds, scenario.duration) / scenario.control.period)
     for _ in range(ticks):
         measurement = plant.measure()
@@ -98,6 +102,7 @@ def _run(robot: str, strategy: str, seconds: float, solver: str | None) -> dict[
                 samples[stage].append(value)
         if plant.step(tau).fallen:
             break
+    gc.unfreeze()
     out: dict[str, Any] = {stage: _stats(v) for stage, v in samples.items() if v}
     out["solver"] = getattr(config, "solver", None)
     out["ticks"] = len(samples["total"])

@@ -420,11 +420,12 @@ def test_wbc_run_draws_fig7(
     assert main(["run", str(scenario), "--out", str(out)]) == 0
     lines = capsys.readouterr().out.splitlines()
     figures = [line for line in lines if line.startswith("figure")]
+    assert lines[-1] == f"report        {out / 'report.html'}"  # the report's path comes last
     if not balance:
         assert figures == [] and not list(out.glob("*.png"))
         return
     expected = [out / name for name in FIG7_FILES.values()]
-    assert lines[-4:] == figures == [f"figure        {path}" for path in expected]
+    assert lines[-5:-1] == figures == [f"figure        {path}" for path in expected]
     assert all(path.read_bytes()[:8] == PNG_SIGNATURE for path in expected)
 
 

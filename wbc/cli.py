@@ -9,10 +9,11 @@ balance-controller run, :func:`wbc.report.fig7.plot_fig7`): the runner itself dr
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from wbc.exceptions import ConfigError, ModelError, WbcError
 
@@ -93,23 +94,122 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
+    if args.video is not None:  # before MuJoCo is imported: it reads MUJOCO_GL once
+        from wbc.report.video import select_headless_gl
+
+        select_headless_gl()
     from wbc.report.fig7 import plot_fig7
-    from wbc.sim.runner import default_out_dir, run_scenario
+    from wbc.sim.runner import default_out_dir, prepare_run, run_prepared
 
     scenario = _load(args.file)
     out = Path(args.out) if args.out else default_out_dir(scenario)
     print(f"wbc run {args.file}: output folder {out}", flush=True)
-    summary = run_scenario(scenario, out)
+    prepared = prepare_run(scenario)
+    observers = _attach_observers(args, scenario, prepared, out)
+    try:
+        summary = run_prepared(scenario, prepared, out)
+    finally:
+        for observer in observers:
+            observer.close()
     for line in summary.lines():
         print(line)
+    figures: list[Path] = []
     if summary.sz_ratio is not None:  # a balance-controller run: the paper's Fig. 7 from its log
         out_dir = summary.log_path.parent
-        for path in plot_fig7(out_dir, summary.push_windows, summary.sz_ratio):
+        figures = list(plot_fig7(out_dir, summary.push_windows, summary.sz_ratio))
+        for path in figures:
             print(f"figure        {path}")
+    if args.log_format == "parquet":
+        from wbc.report.log_formats import write_parquet
+
+        print(f"log           {write_parquet(summary.log_path)}")
+    video = next((o.path for o in observers if hasattr(o, "frames")), None)
+    if video is not None:
+        print(f"video         {video}")
+    print(f"report        {_write_report(args.file, scenario, summary, figures, video)}")
+    return 0
+
+
+def _attach_observers(
+    args: argparse.Namespace, scenario: Scenario, prepared: Any, out: Path
+) -> list[Any]:
+    """The run's plant observers: the video (``--video``) and, on a terminal, a progress bar."""
+    observers: list[Any] = []
+    plant = prepared.plant
+    if args.video is not None:
+        from wbc.report.run_video import attach_video
+
+        path = Path(args.video) if args.video else out / "video.mp4"
+        base = prepared.robot.description.base_body
+        observers.append(
+            attach_video(plant, prepared.controller, scenario.pushes, path, track_body=base)
+        )
+    if sys.stderr.isatty():
+        from wbc.sim.progress import Progress
+
+        progress = Progress(scenario.duration, prepared.state.t, sys.stderr)
+        plant.observers.append(progress)
+        observers.append(progress)
+    return observers
+
+
+def _write_report(
+    file: str, scenario: Scenario, summary: Any, figures: list[Path], video: Path | None
+) -> Path:
+    import yaml
+
+    from wbc.report.html_report import push_outcomes, write_report
+
+    pushes = [
+        f"{p.body}: force ({', '.join(f'{f:g}' for f in p.force)}) N from t = {p.start:g} s "
+        f"for {p.duration:g} s (impulse {', '.join(f'{f * p.duration:g}' for f in p.force)} N s)"
+        for p in scenario.pushes
+    ]
+    resolved = yaml.safe_dump(scenario.model_dump(mode="json"), sort_keys=False)
+    return write_report(
+        summary.log_path.parent,
+        title=scenario.name,
+        summary_lines=summary.lines(),
+        pushes=pushes,
+        outcomes=push_outcomes(summary.log_path, summary.push_windows, summary.fall_time),
+        figures=figures,
+        video=video,
+        scenario_text=Path(file).read_text(encoding="utf-8"),
+        resolved_config=resolved,
+    )
+
+
+def _cmd_view(args: argparse.Namespace) -> int:
+    from wbc.config.scenario import PushConfig
+    from wbc.plant.push import Push
+    from wbc.report.viewer import view
+    from wbc.sim.runner import prepare_run
+
+    scenario = _load(args.file)
+    if sys.platform.startswith("linux") and not (
+        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    ):  # MuJoCo's viewer would print a GLFW error and exit the process
+        raise WbcError(
+            "view: no display (DISPLAY is not set); for a headless run use "
+            "wbc run FILE.yaml --video"
+        )
+    prepared = prepare_run(scenario)
+    plant = prepared.plant
+
+    def apply_push(push: PushConfig, start: float) -> None:
+        point, force = tuple(push.point), tuple(push.force)
+        plant.add_push(Push(push.body, point, force, start, push.duration))  # type: ignore[arg-type]
+
+    print(f"wbc view {args.file}: space pauses, P applies the next push again", flush=True)
+    duration = scenario.duration if args.seconds is None else args.seconds
+    ticks = view(plant, prepared.controller, scenario.pushes, apply_push, duration=duration)
+    print(f"viewed {ticks} ticks ({ticks * plant.period:.2f} s simulated)")
     return 0
 
 
 def _parser() -> argparse.ArgumentParser:
+    from wbc.report.log_formats import LOG_FORMATS  # light: no NumPy, no MuJoCo
+
     parser = argparse.ArgumentParser(
         prog="wbc", description="Whole-body balance control: robots, scenarios, runs."
     )
@@ -125,7 +225,26 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument(
         "--out", metavar="DIR", help="output folder (default: a fresh runs/<name>-<time>)"
     )
+    run.add_argument(
+        "--video",
+        nargs="?",
+        const="",
+        metavar="PATH",
+        help="also render an MP4 (headless; default PATH: <output folder>/video.mp4)",
+    )
+    run.add_argument(
+        "--log-format",
+        choices=LOG_FORMATS,
+        default="csv",
+        help="log.csv (always, streamed) and also log.parquet at the end (docs/log_columns.md)",
+    )
     run.set_defaults(func=_cmd_run)
+    view = sub.add_parser("view", help="a scenario in MuJoCo's interactive viewer, real time")
+    view.add_argument("file", metavar="FILE.yaml")
+    view.add_argument(
+        "--seconds", type=float, help="simulated time to run [s] (default: the scenario's)"
+    )
+    view.set_defaults(func=_cmd_view)
     return parser
 
 

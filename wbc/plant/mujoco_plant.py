@@ -143,6 +143,9 @@ class MujocoPlant:
         self._converted: tuple[int, np.ndarray, np.ndarray] | None = None
         self._warnings_seen = 0
         self._contacts = self.contact_sensor.measure(self.data)
+        #: Called with the new state after every :meth:`step` (a video, a progress bar); they
+        #: read the plant, never change it.
+        self.observers: list[Callable[[PlantState], None]] = []
 
     # --- pushes --------------------------------------------------------------------------------
     def body_names(self) -> list[str]:
@@ -242,7 +245,10 @@ class MujocoPlant:
         self._tick += 1
         self._check_divergence()
         self._contacts = self.contact_sensor.measure(self.data)
-        return self.state()
+        state = self.state()
+        for observe in self.observers:
+            observe(state)
+        return state
 
     def _check_divergence(self) -> None:
         count = int(self.data.warning.number[_DIVERGENCE_WARNINGS].sum())

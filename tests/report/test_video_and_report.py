@@ -133,3 +133,28 @@ def test_parquet_log_is_the_csv_table(tmp_path: Path) -> None:
     assert list(parquet.columns) == list(csv.columns) and len(parquet) == len(csv) > 1000
     pd.testing.assert_frame_equal(parquet, csv)
     assert set(parquet["case"]) <= {"inside_sz", "outside_sz", "outside_sp"}
+
+
+def test_report_screenshot_in_headless_chromium(runs: tuple[Path, Path]) -> None:
+    """Where a headless Chromium is installed (playwright and its browser), the page renders
+    and each figure's region of a screenshot is not blank."""
+    import matplotlib.image as mpimg
+
+    sync_api = pytest.importorskip(
+        "playwright.sync_api", reason="optional dependency playwright missing"
+    )
+    with sync_api.sync_playwright() as playwright:
+        try:
+            browser = playwright.chromium.launch()
+        except Exception as exc:  # playwright raises its own Error when the browser is absent
+            pytest.skip(
+                f"optional dependency missing: playwright's Chromium ({type(exc).__name__})"
+            )
+        page = browser.new_page(viewport={"width": 1200, "height": 900})
+        page.goto((runs[1] / "report.html").as_uri())
+        shots = [element.screenshot() for element in page.query_selector_all("img")]
+        browser.close()
+    assert len(shots) == 4
+    for shot in shots:
+        pixels = mpimg.imread(io.BytesIO(shot), format="png")
+        assert pixels.shape[0] > 100 and float(pixels[..., :3].std()) > 0.05

@@ -81,7 +81,14 @@ def _cmd_run(args: argparse.Namespace) -> int:
     scenario = _load(args.file)
     out = Path(args.out) if args.out else default_out_dir(scenario)
     print(f"wbc run {args.file}: output folder {out}", flush=True)
-    summary = run_scenario(scenario, out)
+    if args.record_qps:  # every QP the controller solves, to one .npz (wbc bench reads it)
+        from wbc.sim.qp_recording import record_scenario
+
+        recorded = record_scenario(scenario, out, Path(args.record_qps))
+        summary = recorded.summary
+        print(f"qp recording  {recorded.path} ({recorded.problems} QPs)")
+    else:
+        summary = run_scenario(scenario, out)
     for line in summary.lines():
         print(line)
     if summary.sz_ratio is not None:  # a balance-controller run: the paper's Fig. 7 from its log
@@ -107,6 +114,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument(
         "--out", metavar="DIR", help="output folder (default: a fresh runs/<name>-<time>)"
     )
+    run.add_argument("--record-qps", metavar="PATH", help="record every QP solved to PATH (.npz)")
     run.set_defaults(func=_cmd_run)
     return parser
 

@@ -106,6 +106,7 @@ import proxsuite
 import scipy.sparse as spa
 
 from wbc.exceptions import InfeasibleProblem, SolverError
+from wbc.qp import recording
 from wbc.qp.problem import QpProblem
 from wbc.qp.proxqp_backend import PROXQP_SETTINGS
 from wbc.qp.solve import _IGNORES_INITVALS, DEFAULT_SETTINGS, Solution, resolve_solver, solve_qp
@@ -189,6 +190,8 @@ class QpBackend(ABC):
 
     solver: str
     honours: frozenset[str] = frozenset()
+    #: strict-hierarchy level this workspace solves (set by the hierarchy), -1 for a single QP
+    level: int = -1
 
     def __init__(
         self,
@@ -278,6 +281,7 @@ class QpBackend(ABC):
             self._warm = solution.found
             if solution.found:
                 self._last = attempt
+        recording.notify(self, problem, solution)  # to a QpRecorder, if one is active
         if raise_on_failure and not solution.found:
             raise InfeasibleProblem(
                 f"QP ({self.n} variables, {self.n_eq} equality, {self.n_ineq} inequality rows) "

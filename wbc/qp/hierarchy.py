@@ -158,6 +158,7 @@ class HierarchyBackends:
                 )
             else:
                 backend = make_backend(self.solver, problem, **common, **self.settings)
+            backend.level = level  # for a QpRecorder (wbc.qp.recording)
             entry = (problem, backend)
             self._workspaces[key] = entry
         return entry

@@ -52,6 +52,7 @@ from wbc.qp.solve import Solution
 
 __all__ = [
     "PHASES",
+    "PROBLEM_KEYS",
     "QpContext",
     "QpRecorder",
     "RecordedQp",

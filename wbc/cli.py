@@ -1,4 +1,4 @@
-"""The ``wbc`` command line: ``models``, ``validate``, ``run``.
+"""The ``wbc`` command line: ``models``, ``validate``, ``run``, ``bench``.
 
 Mistakes in files or arguments are printed as one line on stderr, ``wbc: error: ...``, with exit
 status 2 and no traceback. A simulation that diverges exits with status 1. ``run`` prints the
@@ -98,6 +98,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from wbc.bench.command import run_command
+
+    return run_command(args)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="wbc", description="Whole-body balance control: robots, scenarios, runs."
@@ -116,6 +122,11 @@ def _parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--record-qps", metavar="PATH", help="record every QP solved to PATH (.npz)")
     run.set_defaults(func=_cmd_run)
+    from wbc.bench.command import add_arguments as add_bench_arguments  # issue 11
+
+    bench = sub.add_parser("bench", help="benchmark QP solvers on the controller's own QPs")
+    add_bench_arguments(bench)
+    bench.set_defaults(func=_cmd_bench)
     return parser
 
 

@@ -1,4 +1,4 @@
-"""The ``wbc`` command line: ``models``, ``validate``, ``run``.
+"""The ``wbc`` command line: ``models``, ``validate``, ``run``, ``bench``.
 
 Mistakes in files or arguments are printed as one line on stderr, ``wbc: error: ...``, with exit
 status 2 and no traceback. A simulation that diverges exits with status 1. ``run`` prints the
@@ -107,10 +107,18 @@ def _cmd_run(args: argparse.Namespace) -> int:
     prepared = prepare_run(scenario)
     observers = _attach_observers(args, scenario, prepared, out)
     try:
-        summary = run_prepared(scenario, prepared, out)
+        if args.record_qps:  # every QP the controller solves, to one .npz (wbc bench reads it)
+            from wbc.sim.qp_recording import record_prepared
+
+            recorded = record_prepared(scenario, prepared, out, Path(args.record_qps))
+            summary = recorded.summary
+        else:
+            summary = run_prepared(scenario, prepared, out)
     finally:
         for observer in observers:
             observer.close()
+    if args.record_qps:
+        print(f"qp recording  {recorded.path} ({recorded.problems} QPs)")
     for line in summary.lines():
         print(line)
     figures: list[Path] = []
@@ -207,6 +215,12 @@ def _cmd_view(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from wbc.bench.command import run_command
+
+    return run_command(args)
+
+
 def _parser() -> argparse.ArgumentParser:
     from wbc.report.log_formats import LOG_FORMATS  # light: no NumPy, no MuJoCo
 
@@ -238,6 +252,7 @@ def _parser() -> argparse.ArgumentParser:
         default="csv",
         help="log.csv (always, streamed) and also log.parquet at the end (docs/log_columns.md)",
     )
+    run.add_argument("--record-qps", metavar="PATH", help="record every QP solved to PATH (.npz)")
     run.set_defaults(func=_cmd_run)
     view = sub.add_parser("view", help="a scenario in MuJoCo's interactive viewer, real time")
     view.add_argument("file", metavar="FILE.yaml")
@@ -245,6 +260,11 @@ def _parser() -> argparse.ArgumentParser:
         "--seconds", type=float, help="simulated time to run [s] (default: the scenario's)"
     )
     view.set_defaults(func=_cmd_view)
+    from wbc.bench.command import add_arguments as add_bench_arguments  # issue 11
+
+    bench = sub.add_parser("bench", help="benchmark QP solvers on the controller's own QPs")
+    add_bench_arguments(bench)
+    bench.set_defaults(func=_cmd_bench)
     return parser
 
 

@@ -30,7 +30,7 @@ stance:
 controller:
   type: balance
   strategy: wbc_qp
-  solver: proxqp              # any installed qpsolvers name (proxsuite = proxqp)
+  solver: daqp                # any installed qpsolvers name (proxsuite = proxqp)
   priority: weighted          # weighted | strict
   tasks:
     # COM acceleration from the ICP layer (no gains: the layer gives the reference)

@@ -25,7 +25,7 @@ stance:
 controller:
   type: balance
   strategy: wrench_qp
-  solver: proxqp              # any installed qpsolvers name (proxsuite = proxqp)
+  solver: daqp                # any installed qpsolvers name (proxsuite = proxqp)
   tasks:                      # weights of the QP's cost terms [-]
     wrench: {weight: 1.0, moment_weight: 0.01}  # total foot wrench about the COM tracks W_act
     alpha: {weight: 1.0e-5}                  # vertical-force share of each foot -> the paper's α

@@ -164,7 +164,7 @@ def test_alpha_split_default_takes_no_qp_keys() -> None:
 
 def test_wbc_qp_defaults() -> None:
     config = WbcQpConfig()
-    assert config.solver == "proxqp"
+    assert config.solver == "daqp"
     assert config.priority == "weighted"
     assert isinstance(config.tasks, WbcQpTasks)
     assert isinstance(config.constraints, WbcQpConstraints)
@@ -174,7 +174,7 @@ def test_wbc_qp_defaults() -> None:
 
 def test_wrench_qp_defaults() -> None:
     config = WrenchQpConfig()
-    assert config.solver == "proxqp"
+    assert config.solver == "daqp"
     assert "priority" not in WrenchQpConfig.model_fields
     assert isinstance(config.tasks, WrenchQpTasks)
     assert isinstance(config.constraints, WrenchQpConstraints)
@@ -280,7 +280,7 @@ def test_qp_presets_spell_out_every_knob_at_its_default(robot: str) -> None:
     controller = data["controller"]
     assert controller["tasks"] == WBC_QP_TASKS
     assert controller["constraints"] == WBC_QP_CONSTRAINTS
-    assert (controller["solver"], controller["priority"]) == ("proxqp", "weighted")
+    assert (controller["solver"], controller["priority"]) == ("daqp", "weighted")
     data, _ = load_yaml(ROOT / "tasks" / f"{robot}_wrench_qp.yaml")
     assert data["controller"]["tasks"] == WRENCH_QP_TASKS
     assert data["controller"]["constraints"] == {"contact_wrench_cone": CONE}

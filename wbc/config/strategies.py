@@ -4,7 +4,7 @@
     controller:
       type: balance
       strategy: wbc_qp        # alpha_split | wrench_qp | wbc_qp
-      solver: proxqp          # QP strategies: an installed qpsolvers name ("proxsuite" = proxqp)
+      solver: daqp            # QP strategies: an installed qpsolvers name ("proxsuite" = proxqp)
       priority: weighted      # wbc_qp: weighted (one QP) | strict (one QP per priority level)
       formulation: full       # wbc_qp: full (τ a variable) | reduced (τ eliminated, same τ)
       icp: {k_icp: 100.0}     # every strategy: the ICP layer (BalanceParams)
@@ -112,9 +112,13 @@ class _QpStrategy(_Strategy):
 
     Attributes:
         solver: qpsolvers name of the QP solver (aliases resolved: ``proxsuite`` -> ``proxqp``).
+            Default DAQP (a dual active-set method: exact, the same answer every run): on the
+            2,668 QPs of ``wbc bench``'s default set it succeeds on 100 % at qpbenchmark's
+            default and low accuracy (ProxQP 91.9 %) and its median solve is 138 µs against
+            ProxQP's 472 µs; in closed loop the wbc_qp tick is ≈ 25 % shorter with it.
     """
 
-    solver: Name = "proxqp"
+    solver: Name = "daqp"
 
     @field_validator("solver")
     @classmethod

@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
-from pathlib import Path
 from typing import TYPE_CHECKING
 
 from wbc.exceptions import ConfigError, ModelError, WbcError
@@ -23,6 +22,7 @@ __all__ = ["main"]
 
 EXIT_USAGE = 2
 EXIT_FAILURE = 1
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, the shell's convention
 
 
 def _cmd_models(args: argparse.Namespace) -> int:
@@ -75,19 +75,33 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from wbc.report.fig7 import plot_fig7
-    from wbc.sim.runner import default_out_dir, run_scenario
+    from wbc.report.fig7 import FIG7_FILES, plot_fig7
+    from wbc.sim.outputs import OutputFolder
+    from wbc.sim.runner import RUN_FILES, default_out_dir, run_scenario
 
     scenario = _load(args.file)
-    out = Path(args.out) if args.out else default_out_dir(scenario)
-    print(f"wbc run {args.file}: output folder {out}", flush=True)
-    summary = run_scenario(scenario, out)
+    # Every problem with the output folder is found here, before the robot is loaded.
+    if args.out is not None:
+        names = (*RUN_FILES, *FIG7_FILES.values())
+        folder = OutputFolder.claim(args.out, overwrite=args.overwrite, names=names)
+    else:
+        folder = default_out_dir(scenario)
+    print(f"wbc run {args.file}: output folder {folder.path}", flush=True)
+    summary = run_scenario(scenario, folder)
     for line in summary.lines():
         print(line)
-    if summary.sz_ratio is not None:  # a balance-controller run: the paper's Fig. 7 from its log
-        out_dir = summary.log_path.parent
-        for path in plot_fig7(out_dir, summary.push_windows, summary.sz_ratio):
-            print(f"figure        {path}")
+    if summary.sz_ratio is not None and summary.ticks > 0:  # a balance run: Fig. 7 from its log
+        try:
+            for name in FIG7_FILES.values():
+                folder.new_path(name)  # listed in the manifest before it is drawn
+            for path in plot_fig7(folder.path, summary.push_windows, summary.sz_ratio):
+                print(f"figure        {path}")
+        except KeyboardInterrupt:
+            raise KeyboardInterrupt(
+                f"interrupted while drawing the figures: the run was complete and "
+                f"{summary.log_path} keeps its {summary.log_rows} rows; a figure not drawn is "
+                "an empty file"
+            ) from None
     return 0
 
 
@@ -105,7 +119,15 @@ def _parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run a scenario in MuJoCo and print a summary")
     run.add_argument("file", metavar="FILE.yaml")
     run.add_argument(
-        "--out", metavar="DIR", help="output folder (default: a fresh runs/<name>-<time>)"
+        "--out",
+        metavar="DIR",
+        help="output folder, empty or new (default: a new runs/<name>-<time>[-k])",
+    )
+    run.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="with --out: replace the files an earlier wbc run wrote there (its wbc-run.json "
+        "lists them); no other file is touched",
     )
     run.set_defaults(func=_cmd_run)
     return parser
@@ -122,9 +144,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except WbcError as exc:
         print(f"wbc: error: {exc}", file=sys.stderr)
         return EXIT_FAILURE
-    except KeyboardInterrupt:
-        print("wbc: interrupted (the log keeps every row recorded so far)", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as interrupt:
+        # wbc run's RunInterrupted says what was kept; elsewhere nothing was being written.
+        what = str(interrupt) or "interrupted; nothing was being written"
+        print(f"wbc: {what}", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

@@ -38,6 +38,7 @@ from wbc.config.fields import (
     expect,
     tagged_union,
 )
+from wbc.config.outcome import FallConfig
 from wbc.config.strategies import BalanceControllerConfig, WbcQpConfig
 from wbc.config.validation import validate
 from wbc.config.yaml_source import ConfigSource, load_yaml
@@ -130,12 +131,6 @@ class PushConfig(Record):
     def end(self) -> float:
         """Time the push ends [s]."""
         return self.start + self.duration
-
-
-class FallConfig(Record):
-    """When the robot counts as fallen: base below ``min_base_height`` [m]."""
-
-    min_base_height: PositiveFloat = 0.5
 
 
 class LogConfig(Record):

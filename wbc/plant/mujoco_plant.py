@@ -7,29 +7,44 @@ controller reads is :meth:`MujocoPlant.measure`, a :class:`~wbc.model.measuremen
 with no MuJoCo type in it (the same record a real robot's driver fills).
 
 One :meth:`step` is one control period :math:`\\Delta t` made of ``substeps`` physics steps of
-:math:`\\Delta t / n`. The torque command is clamped to the motor limits (both commanded and
-clamped torques are reported; the applied torque is MuJoCo's ``actuator_force``). MuJoCo resets a
-diverged simulation silently (``data.warning``): that becomes :class:`SimulationDiverged`.
+:math:`\\Delta t / n`, run in chunks of at most :data:`PHYSICS_CHUNK` steps per MuJoCo call so
+that Ctrl-C (Python's signal check between calls) is answered within one chunk. The torque
+command is clamped to the motor limits (both commanded and clamped torques are reported; the
+applied torque is MuJoCo's ``actuator_force``). MuJoCo resets a diverged simulation silently
+(``data.warning``): that becomes :class:`SimulationDiverged`.
+
+Pushes are applied exactly (:meth:`wbc.plant.push.Push.tick_weights`): a push covering a fraction
+of a tick is applied over that tick with its force scaled by the fraction, so
+:math:`\\int F\\,dt = F\\,\\Delta t_{push}` whatever the window; the impulse the plant
+applied so far is :attr:`MujocoPlant.impulse_applied`. Falls are judged every tick by a
+:class:`~wbc.plant.falls.FallDetector` (the scenario's ``fall`` record).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
+from wbc.config.outcome import FallConfig
 from wbc.exceptions import ModelError, SimulationDiverged
 from wbc.model.description import SOLE_FRAMES
 from wbc.model.measurement import Measurement
 from wbc.model.robot import Robot
 from wbc.plant.contact import ContactMeasurement, ContactSensor
 from wbc.plant.conventions import JointMap
+from wbc.plant.falls import FallDetector
 from wbc.plant.push import Push
 from wbc.plant.scene import GROUND_GEOM, add_ground
 
-__all__ = ["MujocoPlant", "PlantState"]
+__all__ = ["PHYSICS_CHUNK", "MujocoPlant", "PlantState"]
+
+#: Most physics steps in one MuJoCo call [-]: ≈ 30-100 ms of exo12 physics on this machine, the
+#: longest a Ctrl-C waits inside :meth:`MujocoPlant.step`.
+PHYSICS_CHUNK = 1000
 
 _DIVERGENCE_WARNINGS = np.array(
     [
@@ -39,6 +54,21 @@ _DIVERGENCE_WARNINGS = np.array(
     ],
     dtype=np.intp,
 )
+
+
+@dataclass(frozen=True)
+class PlantSnapshot:
+    """A copy of the plant's physics state (:meth:`MujocoPlant.snapshot`).
+
+    Attributes:
+        data: a copy of MuJoCo's ``MjData``.
+        contacts: the contact measurement at that time.
+        reference_height: the fall detector's settled base height [m].
+    """
+
+    data: mujoco.MjData
+    contacts: ContactMeasurement
+    reference_height: float
 
 
 @dataclass(frozen=True)
@@ -85,7 +115,7 @@ class MujocoPlant:
         period: control period :math:`\\Delta t` [s].
         substeps: physics steps per control period.
         pushes: pushes to apply; bodies are checked now.
-        min_base_height: base origin below this height is a fall [m].
+        fall: the fall criteria (:class:`~wbc.config.outcome.FallConfig`; its defaults if None).
         ground_friction: ground sliding friction coefficient [-].
         min_normal_force: per-foot load below which its COP is undefined [N].
 
@@ -99,7 +129,7 @@ class MujocoPlant:
         period: float = 1e-3,
         substeps: int = 1,
         pushes: Sequence[Push] = (),
-        min_base_height: float = 0.4,
+        fall: FallConfig | None = None,
         ground_friction: float = 1.0,
         min_normal_force: float = 5.0,
     ) -> None:
@@ -108,7 +138,7 @@ class MujocoPlant:
         self.robot = robot
         self.period = period
         self.substeps = substeps
-        self.min_base_height = min_base_height
+        self.fall = fall if fall is not None else FallConfig()
         spec = add_ground(robot.description.build_mjspec(), friction=ground_friction)
         spec.option.timestep = period / substeps
         # Elliptic friction cones: the exact Coulomb cone, and contact forces readable directly.
@@ -133,10 +163,21 @@ class MujocoPlant:
         )
         ctrlrange = self.model.actuator_ctrlrange[self.joint_map.mj_actuator]
         self.tau_min, self.tau_max = ctrlrange[:, 0].copy(), ctrlrange[:, 1].copy()
-        self._pushes: list[tuple[int, np.ndarray, np.ndarray, int, int]] = []
+        self._pushes: list[tuple[int, np.ndarray, np.ndarray, int, np.ndarray]] = []
         for push in pushes:
             self.add_push(push)
         nj = len(self.joint_map.joint_names)
+        joint_range = np.full((nj, 2), [-np.inf, np.inf])
+        for j, name in enumerate(self.joint_map.joint_names):
+            jid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, name)
+            if jid >= 0 and self.model.jnt_limited[jid]:
+                joint_range[j] = self.model.jnt_range[jid]
+        self.fall_detector = FallDetector(
+            self.fall, period, self.joint_map.joint_names, joint_range
+        )
+        self._fall_reason: str | None = None
+        #: impulse the pushes applied since the last reset [N s], world axes (3,)
+        self.impulse_applied = np.zeros(3)
         self._tau_command = np.zeros(nj)
         self._tau_clamped = np.zeros(nj)
         self._tick = 0
@@ -160,27 +201,40 @@ class MujocoPlant:
             raise ModelError(
                 f"push on unknown body {push.body!r}; bodies are: {', '.join(self.body_names())}"
             )
-        start, end = push.tick_window(self.period)
+        first, weights = push.tick_weights(self.period)
         self._pushes.append(
             (
                 body,
                 np.asarray(push.point_body, float),
                 np.asarray(push.force_world, float),
-                start,
-                end,
+                first,
+                weights,
             )
         )
+
+    def clear_pushes(self) -> None:
+        """Remove every scheduled push."""
+        self._pushes = []
+        self.data.xfrc_applied[:] = 0.0
 
     def _apply_pushes(self) -> None:
         if not self._pushes:
             return
         xfrc = self.data.xfrc_applied
         xfrc[:] = 0.0
-        for body, point, force, start, end in self._pushes:
-            if start <= self._tick < end:
+        tick = self._tick
+        active = False
+        for body, point, force, first, weights in self._pushes:
+            k = tick - first
+            if 0 <= k < len(weights):
+                scaled = weights[k] * force  # the fraction of this tick the push covers
                 point_world = self.data.xpos[body] + self.data.xmat[body].reshape(3, 3) @ point
-                xfrc[body, :3] += force
-                xfrc[body, 3:] += np.cross(point_world - self.data.xipos[body], force)
+                xfrc[body, :3] += scaled
+                xfrc[body, 3:] += np.cross(point_world - self.data.xipos[body], scaled)
+                active = True
+        if active:
+            # constant over the tick's physics steps: impulse = force x period
+            self.impulse_applied += xfrc[:, :3].sum(axis=0) * self.period
 
     # --- state ---------------------------------------------------------------------------------
     @property
@@ -196,11 +250,6 @@ class MujocoPlant:
         self._converted = (self._tick, q, v)  # measure() at this tick reuses the conversion
         base_height = float(q[2])
         contacts = self._contacts
-        fall = None
-        if base_height < self.min_base_height:
-            fall = f"base height {base_height:.3f} m below {self.min_base_height:.3f} m"
-        elif contacts.other_contact:
-            fall = "a body other than the soles touches the ground"
         return PlantState(
             t=self.time,
             q=q,
@@ -210,7 +259,7 @@ class MujocoPlant:
             tau_applied=self.data.actuator_force[jmap.mj_actuator].copy(),
             contacts=contacts,
             base_height=base_height,
-            fall_reason=fall,
+            fall_reason=self._fall_reason,
         )
 
     def measure(self) -> Measurement:
@@ -238,11 +287,22 @@ class MujocoPlant:
         np.clip(tau, self.tau_min, self.tau_max, out=self._tau_clamped)
         self.data.ctrl[self.joint_map.mj_actuator] = self._tau_clamped
         self._apply_pushes()
-        mujoco.mj_step(self.model, self.data, nstep=self.substeps)
+        for done in range(0, self.substeps, PHYSICS_CHUNK):
+            mujoco.mj_step(self.model, self.data, nstep=min(PHYSICS_CHUNK, self.substeps - done))
         self._tick += 1
         self._check_divergence()
-        self._contacts = self.contact_sensor.measure(self.data)
-        return self.state()
+        self._contacts = contacts = self.contact_sensor.measure(self.data)
+        state = self.state()
+        if self._fall_reason is None:
+            self._fall_reason = self.fall_detector.check(
+                state.q,
+                state.q[self.joint_map.pin_q],
+                bool(contacts.in_contact.any()),
+                contacts.other_contact,
+            )
+            if self._fall_reason is not None:
+                state = dataclasses.replace(state, fall_reason=self._fall_reason)
+        return state
 
     def _check_divergence(self) -> None:
         count = int(self.data.warning.number[_DIVERGENCE_WARNINGS].sum())
@@ -282,6 +342,8 @@ class MujocoPlant:
         jmap = self.joint_map
         jmap.qpos_mj(q, out=self.data.qpos)
         mujoco.mj_forward(self.model, self.data)
+        self.fall_detector.reset(float(q[2]))
+        self._fall_reason = None
         q_ref = q[jmap.pin_q]
         saved, self._pushes = self._pushes, []
         self._tick = 0
@@ -301,4 +363,32 @@ class MujocoPlant:
         self._contacts = self.contact_sensor.measure(self.data)
         self._tau_command[:] = 0.0
         self._tau_clamped[:] = 0.0
+        self.data.xfrc_applied[:] = 0.0
+        self.impulse_applied[:] = 0.0
+        self._fall_reason = None
+        state = self.state()
+        self.fall_detector.reset(state.base_height)  # the rise is measured from here
+        return state
+
+    def snapshot(self) -> PlantSnapshot:
+        """The plant's state now (after :meth:`reset`), for :meth:`restore`."""
+        data = mujoco.MjData(self.model)
+        mujoco.mj_copyData(data, self.model, self.data)
+        return PlantSnapshot(data, self._contacts, self.fall_detector.reference_height)
+
+    def restore(self, snapshot: PlantSnapshot) -> PlantState:
+        """Back to a :meth:`snapshot` taken after :meth:`reset`: time 0, the same physics state,
+        no push applied yet (scheduled pushes stay), fall detection restarted."""
+        mujoco.mj_copyData(self.data, self.model, snapshot.data)
+        self._tick = 0
+        self.data.time = 0.0
+        self._converted = None
+        self._warnings_seen = int(self.data.warning.number[_DIVERGENCE_WARNINGS].sum())
+        self._contacts = snapshot.contacts
+        self._tau_command[:] = 0.0
+        self._tau_clamped[:] = 0.0
+        self.data.xfrc_applied[:] = 0.0
+        self.impulse_applied[:] = 0.0
+        self._fall_reason = None
+        self.fall_detector.reset(snapshot.reference_height)
         return self.state()

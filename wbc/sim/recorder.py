@@ -40,6 +40,8 @@ class Recorder:
         self._file = path.open("w", buffering=1, encoding="utf-8", newline="\n")
         self._file.write(",".join(self.columns) + "\n")
         self.rows = 0
+        #: first value (the time ``t``) of the last row written, NaN before any
+        self.last_t = float("nan")
 
     def append(self, values: Sequence[float | str]) -> None:
         """Write one row; ``values`` in column order."""
@@ -50,6 +52,8 @@ class Recorder:
         )
         self._file.write("\n")
         self.rows += 1
+        first = values[0] if values else float("nan")
+        self.last_t = float(first) if not isinstance(first, str) else float("nan")
 
     def close(self) -> None:
         """Flush and close the file."""

@@ -16,7 +16,6 @@ import json
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from datetime import datetime
 from pathlib import Path
 
 import numpy as np
@@ -30,10 +29,13 @@ from wbc.model.stance import compute_stance
 from wbc.plant.mujoco_plant import MujocoPlant, PlantState
 from wbc.plant.push import Push
 from wbc.sim.controllers import BalanceRun, ScenarioController, make_controller
+from wbc.sim.outputs import OutputFolder
 from wbc.sim.recorder import Recorder
 
 __all__ = [
+    "RUN_FILES",
     "PreparedRun",
+    "RunInterrupted",
     "RunSummary",
     "build_plant",
     "default_out_dir",
@@ -61,7 +63,9 @@ class RunSummary:
         fall_time: when [s], or None.
         max_base_drift: largest horizontal base displacement from the settled stance [m].
         max_com_speed: largest horizontal COM speed [m/s].
-        impulse_total: sum of the push impulses [N s], world axes.
+        impulse_total: impulse the plant applied [N s], world axes (the pushes' force
+            integrated over the ticks run: less than requested if the run ended early).
+        impulse_requested: sum of the scenario's push impulses :math:`F\\,\\Delta t` [N s].
         ticks: control ticks run.
         wall_time: wall-clock time of the loop [s].
         log_path: the CSV log.
@@ -74,6 +78,7 @@ class RunSummary:
         stopped: the failure policy's stop (``stopped by the failure policy at t = … s: …``),
             or None.
         stop_time: the stopping tick's time [s], or None.
+        log_rows: rows written to the log [-].
     """
 
     scenario: str
@@ -94,10 +99,14 @@ class RunSummary:
     fallback_counts: Mapping[str, int] = field(default_factory=dict)
     stopped: str | None = None
     stop_time: float | None = None
+    impulse_requested: tuple[float, float, float] | None = None
+    log_rows: int = 0
 
     def lines(self) -> list[str]:
         """Human-readable summary lines."""
-        if self.stopped is not None:
+        if self.ticks == 0:
+            outcome = "no control tick was run"
+        elif self.stopped is not None:
             outcome = self.stopped
         elif self.fell:
             outcome = f"FELL at t = {self.fall_time:.3f} s ({self.fall_reason})"
@@ -109,13 +118,20 @@ class RunSummary:
             f"scenario      {self.scenario} ({self.robot}, {self.mass:.1f} kg)",
             f"simulated     {self.simulated:.3f} s in {self.ticks} ticks, "
             f"{self.wall_time:.2f} s wall ({speed:.2f}x real time)",
-            f"pushes        total impulse ({ix:.2f}, {iy:.2f}, {iz:.2f}) N s",
+            f"pushes        impulse applied ({ix:.2f}, {iy:.2f}, {iz:.2f}) N s{self._requested()}",
             f"outcome       {outcome}",
             *self._fallback_lines(),
             f"base drift    {self.max_base_drift * 100:.2f} cm max (horizontal)",
             f"COM speed     {self.max_com_speed:.3f} m/s max (horizontal)",
             f"log           {self.log_path}",
         ]
+
+    def _requested(self) -> str:
+        """`` of (..) N s requested`` when the applied impulse differs from the requested."""
+        req = self.impulse_requested
+        if req is None or np.allclose(req, self.impulse_total, rtol=1e-9, atol=1e-9):
+            return ""
+        return f" of ({req[0]:.2f}, {req[1]:.2f}, {req[2]:.2f}) N s requested (run ended early)"
 
     def _fallback_lines(self) -> list[str]:
         """``fallback      accept 298, retry 0, hold 2, safe 0, stop 0 (ticks)``, if counted."""
@@ -125,15 +141,23 @@ class RunSummary:
         return [f"fallback      {counts} (ticks)"]
 
 
-def default_out_dir(scenario: Scenario, root: Path = Path("runs")) -> Path:
-    """A fresh output folder ``runs/<name>-<YYYYmmdd-HHMMSS>`` (suffixed if it exists)."""
-    stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
-    out = root / f"{scenario.name}-{stamp}"
-    k = 1
-    while out.exists():
-        out = root / f"{scenario.name}-{stamp}-{k}"
-        k += 1
-    return out
+#: Every file the runner itself writes into its output folder.
+RUN_FILES: tuple[str, ...] = (LOG_FILE, POLYGON_FILE)
+
+
+def default_out_dir(scenario: Scenario, root: Path = Path("runs")) -> OutputFolder:
+    """A new output folder ``runs/<safe name>-<YYYYmmdd-HHMMSS>[-k]``, created now
+    (:meth:`OutputFolder.fresh`: never an existing folder)."""
+    return OutputFolder.fresh(scenario.name, root)
+
+
+def _output_folder(out: Path | OutputFolder | None, scenario: Scenario) -> OutputFolder:
+    """The run's folder: claimed now when given as a path (it must be empty or absent)."""
+    if isinstance(out, OutputFolder):
+        return out
+    if out is None:
+        return default_out_dir(scenario)
+    return OutputFolder.claim(out, names=RUN_FILES)
 
 
 def _pushes(scenario: Scenario) -> list[Push]:
@@ -153,7 +177,7 @@ def build_plant(scenario: Scenario, robot: Robot) -> MujocoPlant:
         robot,
         period=scenario.control.period,
         substeps=scenario.control.substeps,
-        min_base_height=scenario.fall.min_base_height,
+        fall=scenario.fall,
     )
     for index, push in enumerate(_pushes(scenario)):
         try:
@@ -248,16 +272,65 @@ def _polygon_changed(polygon: np.ndarray, last: np.ndarray | None, tol: float = 
     return bool(distances.min(axis=1).max() > tol)
 
 
-def run_scenario(scenario: Scenario, out_dir: Path | None = None) -> RunSummary:
+def run_scenario(scenario: Scenario, out_dir: Path | OutputFolder | None = None) -> RunSummary:
     """Run ``scenario``; write ``log.csv`` into ``out_dir`` (a fresh ``runs/...`` if None).
 
+    A path is claimed (:meth:`OutputFolder.claim`: empty or absent) before anything is loaded.
+
     Raises:
-        ConfigError: see :func:`prepare_run`.
+        ConfigError: see :func:`prepare_run`; :class:`~wbc.sim.outputs.OutputFolderError` for
+            an output folder that cannot be used.
         ControllerStopped: the failure policy stopped while settling (a stop during the run
             ends it with a summary instead).
         SimulationDiverged: MuJoCo diverged.
+        RunInterrupted: Ctrl-C; its message says what was kept.
     """
-    return run_prepared(scenario, prepare_run(scenario), out_dir)
+    folder = _output_folder(out_dir, scenario)
+    try:
+        prepared = prepare_run(scenario)
+    except KeyboardInterrupt:
+        raise RunInterrupted.before_start(folder) from None
+    except BaseException:
+        folder.abandon()
+        raise
+    return run_prepared(scenario, prepared, folder)
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """Ctrl-C ended a run; the message says at which stage and what the output folder keeps.
+
+    Attributes:
+        rows: log rows recorded (and flushed) [-].
+        ticks: control ticks run [-].
+        log_path: the log, or None when none was written.
+    """
+
+    def __init__(self, message: str, *, rows: int, ticks: int, log_path: Path | None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.rows = rows
+        self.ticks = ticks
+        self.log_path = log_path
+
+    def __str__(self) -> str:
+        return self.message
+
+    @classmethod
+    def before_start(cls, folder: OutputFolder) -> RunInterrupted:
+        """Interrupted while loading or settling: nothing recorded; the folder's fate said."""
+        made = folder.made_here
+        folder.abandon()
+        if made and not folder.path.exists():
+            kept = f"the output folder {folder.path} it had created was removed (it was empty)"
+        else:
+            kept = f"nothing was written into {folder.path}"
+        return cls(
+            "interrupted while loading the robot or settling (before the run's t = 0): no "
+            f"tick was recorded; {kept}",
+            rows=0,
+            ticks=0,
+            log_path=None,
+        )
 
 
 def _measure(plant: MujocoPlant, controller: ScenarioController) -> np.ndarray:
@@ -270,13 +343,20 @@ def _measure(plant: MujocoPlant, controller: ScenarioController) -> np.ndarray:
 
 
 def run_prepared(
-    scenario: Scenario, prepared: PreparedRun, out_dir: Path | None = None
+    scenario: Scenario, prepared: PreparedRun, out_dir: Path | OutputFolder | None = None
 ) -> RunSummary:
     """Run ``scenario`` from ``prepared`` (:func:`prepare_run`'s, possibly adjusted by the
-    caller: a test's plant or strategy); write ``log.csv`` into ``out_dir``."""
+    caller: a test's plant or strategy); write ``log.csv`` into ``out_dir`` (a path is claimed
+    now: it must be empty or absent).
+
+    Raises:
+        OutputFolderError: ``out_dir`` cannot be used, or holds a file this run would write.
+        SimulationDiverged: MuJoCo diverged.
+        RunInterrupted: Ctrl-C; the log keeps every row recorded before it.
+    """
     robot, plant, model = prepared.robot, prepared.plant, prepared.model
     controller, state = prepared.controller, prepared.state
-    out = out_dir if out_dir is not None else default_out_dir(scenario)
+    folder = _output_folder(out_dir, scenario)
     joints = robot.description.joint_names
     columns = (
         _COLUMNS_STATE
@@ -289,6 +369,9 @@ def run_prepared(
     max_speed = 0.0
     ticks = round(scenario.duration / scenario.control.period)
     every = scenario.log.every
+    folder.begin(scenario=scenario.name, robot=robot.name, source=str(scenario.source.path))
+    log_path = folder.new_path(LOG_FILE)
+    polygon_path = folder.new_path(POLYGON_FILE)
     # The setup's objects (models, plant, solver workspaces) move to a generation the collector
     # never scans during the loop: a full collection of them took 38-65 ms inside one tick.
     gc.collect()
@@ -298,51 +381,62 @@ def run_prepared(
     last_polygon: np.ndarray | None = None
     stopped: ControllerStopped | None = None
     nan_tail = (np.nan,) * (len(_COLUMNS_STATE) - 10 + 2 * len(joints))  # contacts and torques
-    with (
-        Recorder(out / LOG_FILE, columns) as recorder,
-        (out / POLYGON_FILE).open("w", buffering=1, encoding="utf-8") as polygons,
-    ):
-        for tick in range(1, ticks + 1):
-            t, base = state.t, state.q[:3].copy()
-            try:
-                tau = _measure(plant, controller)
-            except ControllerStopped as stop:
-                # Nothing is applied: the state at the tick's start, NaN contacts and torques.
-                stopped = stop
-                com, vcom = model.com.copy(), model.vcom.copy()
-                recorder.append((t, *base, *com, *vcom, *nan_tail, *controller.extra_row()))
-                break
-            com, vcom, extra = model.com.copy(), model.vcom.copy(), controller.extra_row()
-            polygon = controller.support_polygon()
-            if polygon is not None and _polygon_changed(polygon, last_polygon):
-                polygons.write(json.dumps({"t": t, "sp": polygon.tolist()}) + "\n")
-                last_polygon = polygon
-            state = plant.step(tau)
-            if (tick - 1) % every == 0:
-                # State at the tick's start; measured contact = the forces during the tick.
-                c = state.contacts
-                recorder.append(
-                    (
-                        t,
-                        *base,
-                        *com,
-                        *vcom,
-                        *c.cop_world[:2],
-                        *c.cop_feet_world[0, :2],
-                        *c.cop_feet_world[1, :2],
-                        *c.normal_force,
-                        *state.tau_clamped,
-                        *state.tau_applied,
-                        *extra,
+    recorder = Recorder(log_path, columns)
+    try:
+        with recorder, polygon_path.open("w", buffering=1, encoding="utf-8") as polygons:
+            for tick in range(1, ticks + 1):
+                t, base = state.t, state.q[:3].copy()
+                try:
+                    tau = _measure(plant, controller)
+                except ControllerStopped as stop:
+                    # Nothing is applied: the state at the tick's start, NaN contacts, torques.
+                    stopped = stop
+                    com, vcom = model.com.copy(), model.vcom.copy()
+                    recorder.append((t, *base, *com, *vcom, *nan_tail, *controller.extra_row()))
+                    break
+                com, vcom, extra = model.com.copy(), model.vcom.copy(), controller.extra_row()
+                polygon = controller.support_polygon()
+                if polygon is not None and _polygon_changed(polygon, last_polygon):
+                    polygons.write(json.dumps({"t": t, "sp": polygon.tolist()}) + "\n")
+                    last_polygon = polygon
+                state = plant.step(tau)
+                if (tick - 1) % every == 0:
+                    # State at the tick's start; measured contact = the forces during the tick.
+                    c = state.contacts
+                    recorder.append(
+                        (
+                            t,
+                            *base,
+                            *com,
+                            *vcom,
+                            *c.cop_world[:2],
+                            *c.cop_feet_world[0, :2],
+                            *c.cop_feet_world[1, :2],
+                            *c.normal_force,
+                            *state.tau_clamped,
+                            *state.tau_applied,
+                            *extra,
+                        )
                     )
-                )
-            max_drift = max(max_drift, float(np.linalg.norm(state.q[:2] - base0)))
-            max_speed = max(max_speed, float(np.linalg.norm(vcom[:2])))
-            if state.fallen:
-                break
+                max_drift = max(max_drift, float(np.linalg.norm(state.q[:2] - base0)))
+                max_speed = max(max_speed, float(np.linalg.norm(vcom[:2])))
+                if state.fallen:
+                    break
+    except KeyboardInterrupt:
+        gc.unfreeze()
+        folder.finish("interrupted")
+        raise _interrupted(recorder, log_path, tick, ticks, scenario.control.period) from None
+    except BaseException:
+        gc.unfreeze()
+        folder.finish("failed")
+        raise
     wall = time.perf_counter() - wall0
     gc.unfreeze()
-    impulse = (
+    folder.finish("finished")
+    fall_reason = state.fall_reason
+    if stopped is None and fall_reason is None and tick > 0 and not state.contacts.in_contact.any():
+        fall_reason = "flight: no sole contact at the end of the run"
+    requested = (
         np.sum([p.impulse_world for p in _pushes(scenario)], axis=0)
         if scenario.pushes
         else np.zeros(3)
@@ -353,18 +447,42 @@ def run_prepared(
         robot=robot.name,
         mass=robot.mass,
         simulated=state.t,
-        fell=state.fallen,
-        fall_reason=state.fall_reason,
-        fall_time=state.t if state.fallen else None,
+        fell=fall_reason is not None,
+        fall_reason=fall_reason,
+        fall_time=state.t if fall_reason is not None else None,
         max_base_drift=max_drift,
         max_com_speed=max_speed,
-        impulse_total=tuple(float(x) for x in impulse),  # type: ignore[arg-type]
+        impulse_total=_vector(plant.impulse_applied),
+        impulse_requested=_vector(requested),
         ticks=tick,
         wall_time=wall,
-        log_path=out / LOG_FILE,
+        log_path=log_path,
         push_windows=tuple((p.start, p.end) for p in scenario.pushes),
         sz_ratio=None if balance is None else balance.layer.params.sz_ratio,
         fallback_counts={} if balance is None else dict(balance.policy.counts),
         stopped=None if stopped is None else str(stopped),
         stop_time=None if stopped is None else stopped.t,
+        log_rows=recorder.rows,
+    )
+
+
+def _vector(x: np.ndarray) -> tuple[float, float, float]:
+    return (float(x[0]), float(x[1]), float(x[2]))
+
+
+def _interrupted(
+    recorder: Recorder, log_path: Path, tick: int, ticks: int, period: float
+) -> RunInterrupted:
+    """What a Ctrl-C during the loop leaves: the rows flushed so far."""
+    rows = recorder.rows
+    if rows:
+        kept = f"{log_path} keeps the {rows} rows recorded (up to t = {recorder.last_t:.3f} s)"
+    else:
+        kept = f"{log_path} holds its header and no row"
+    return RunInterrupted(
+        f"interrupted at t = {max(tick - 1, 0) * period:.3f} s, in tick {tick} of {ticks}: "
+        f"{kept}; the log is flushed row by row",
+        rows=rows,
+        ticks=max(tick - 1, 0),
+        log_path=log_path,
     )

@@ -9,11 +9,16 @@ loaded at its last tick::
       max_base_rise: 0.25       # [m] base origin this far above its settled height: flight
       max_flight_time: 0.1      # [s] no sole loaded for longer than this: flight
       max_tilt: 1.0             # [rad] base (trunk) z axis this far from the vertical
-      joint_range_margin: 0.05  # [rad] a joint this far outside its model range
+      joint_range_margin: 0.2   # [rad] a joint this far outside its model range
 
 A body other than the soles touching the ground is always a fall. A sole counts as loaded when
 its measured normal force exceeds the plant's ``min_normal_force`` (the same threshold below
 which its COP is undefined).
+
+MuJoCo's joint limits are soft: a landing step of exo12 (``tests/control/test_stepping_mujoco.py``,
+500 N) drives the knee 0.055 rad past its range and the robot stands, so the margin is 0.2 rad
+(11°): beyond it the state is not one the model describes. The largest base tilt in the shipped
+scenarios' tests is 0.53 rad (the same step); ``max_tilt`` is 1 rad (57°).
 """
 
 from __future__ import annotations
@@ -45,4 +50,4 @@ class FallConfig(Record):
     max_base_rise: PositiveFloat = 0.25
     max_flight_time: PositiveFloat = 0.1
     max_tilt: TiltAngle = 1.0
-    joint_range_margin: NonNegativeFloat = 0.05
+    joint_range_margin: NonNegativeFloat = 0.2

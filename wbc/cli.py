@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any
 
 from wbc.exceptions import ConfigError, ModelError, WbcError
 
 if TYPE_CHECKING:
     from wbc.config.scenario import Scenario
+    from wbc.sim.outputs import OutputFolder
 
 __all__ = ["main"]
 
@@ -75,9 +76,10 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from wbc.report.fig7 import FIG7_FILES, plot_fig7
+    from wbc.report.fig7 import FIG7_FILES
     from wbc.sim.outputs import OutputFolder
-    from wbc.sim.runner import RUN_FILES, default_out_dir, run_scenario
+    from wbc.sim.runner import LOG_FILE, RUN_FILES, default_out_dir
+    from wbc.sim.supervisor import run_supervised
 
     scenario = _load(args.file)
     # Every problem with the output folder is found here, before the robot is loaded.
@@ -87,6 +89,18 @@ def _cmd_run(args: argparse.Namespace) -> int:
     else:
         folder = default_out_dir(scenario)
     print(f"wbc run {args.file}: output folder {folder.path}", flush=True)
+    if not getattr(args, "supervise", False):
+        return _run(scenario, folder)
+    # The command line: the run in a watched child, so that Ctrl-C ends it within a second
+    # even inside a C call (wbc.sim.supervisor).
+    return run_supervised(lambda: _guarded(_run, scenario, folder), folder, LOG_FILE)
+
+
+def _run(scenario: Scenario, folder: OutputFolder) -> int:
+    """Run, print the summary, draw Fig. 7 for a balance-controller run; the exit status."""
+    from wbc.report.fig7 import FIG7_FILES, plot_fig7
+    from wbc.sim.runner import run_scenario
+
     summary = run_scenario(scenario, folder)
     for line in summary.lines():
         print(line)
@@ -136,8 +150,14 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``wbc`` command; returns the exit status."""
     args = _parser().parse_args(argv)
+    args.supervise = argv is None  # the real command line (tests call main(argv) in-process)
+    return _guarded(args.func, args)
+
+
+def _guarded(func: Callable[..., int], *args: Any) -> int:
+    """``func(*args)``'s exit status; errors as one ``wbc: error:`` line and their status."""
     try:
-        return int(args.func(args))
+        return int(func(*args))
     except (ConfigError, ModelError) as exc:
         print(f"wbc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE

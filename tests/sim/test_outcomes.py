@@ -38,8 +38,9 @@ pushes:
 """
 
 
-def _scenario(tmp_path: Path, pushes: str, duration: float = 0.3, period: float = 0.001,
-              substeps: int = 1) -> Path:
+def _scenario(
+    tmp_path: Path, pushes: str, duration: float = 0.3, period: float = 0.001, substeps: int = 1
+) -> Path:
     path = tmp_path / "s.yaml"
     path.write_text(
         STAND.format(duration=duration, period=period, substeps=substeps, pushes=pushes)
@@ -144,8 +145,9 @@ def _q(z: float = 0.9, rotation: np.ndarray | None = None) -> np.ndarray:
     return np.array([0.0, 0.0, z, quat.x, quat.y, quat.z, quat.w])
 
 
-@pytest.mark.parametrize("axis", [np.array([1.0, 0, 0]), np.array([0.6, 0.8, 0]),
-                                  np.array([0.3, -0.4, 0.866])])
+@pytest.mark.parametrize(
+    "axis", [np.array([1.0, 0, 0]), np.array([0.6, 0.8, 0]), np.array([0.3, -0.4, 0.866])]
+)
 def test_tilt_is_the_angle_of_the_base_z_axis(axis: np.ndarray) -> None:
     """Tilt = angle between R e_z and e_z, computed from the rotation matrix."""
     axis = axis / np.linalg.norm(axis)

@@ -269,6 +269,24 @@ class OutputFolder:
             _remove_empty(self._made)
             self._made = []
 
+    @staticmethod
+    def mark(path: Path, status: str) -> None:
+        """Set the status in the manifest of the run folder ``path`` (another process's run),
+        if it has a valid one."""
+        manifest = path / MANIFEST
+        try:
+            record = json.loads(manifest.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            return
+        if not isinstance(record, dict) or record.get("kind") != _MANIFEST_KIND:
+            return
+        record["status"] = status
+        tmp = path / f".{MANIFEST}.{os.getpid()}.tmp"
+        with tmp.open("x", encoding="utf-8") as file:
+            json.dump(record, file, indent=1)
+            file.write("\n")
+        os.replace(tmp, manifest)
+
     def _write_manifest(self, status: str) -> None:
         record = {
             "kind": _MANIFEST_KIND,

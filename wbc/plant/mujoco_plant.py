@@ -155,6 +155,8 @@ class MujocoPlant:
         )
         if min(sole_geoms) < 0 or min(sole_sites) < 0:
             raise ModelError(f"{robot.name}: sole geoms and sites {SOLE_FRAMES} are required")
+        #: per-foot load above which a sole counts as loaded (its COP defined) [N]
+        self.min_normal_force = min_normal_force
         self.contact_sensor = ContactSensor(
             self.model, sole_geoms, sole_sites, ground, min_normal_force
         )

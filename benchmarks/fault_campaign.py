@@ -31,7 +31,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=1000)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--duration", type=float, default=1.0, help="per episode [s]")
+    parser.add_argument("--duration", type=float, default=0.5, help="per episode [s]")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--timeout", type=float, default=60.0, help="hang bound [s]")
     parser.add_argument("--robots", choices=("exo12", "all"), default="all")

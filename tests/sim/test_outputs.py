@@ -112,7 +112,9 @@ def test_overwrite_replaces_only_the_listed_files_and_removes_stale_ones(
     out = tmp_path / "out"
     assert main(["run", str(_scenario(tmp_path, BALANCE, "b.yaml")), "--out", str(out)]) == 0
     capsys.readouterr()
-    old = json.loads((out / MANIFEST).read_text())["files"]
+    old_manifest = json.loads((out / MANIFEST).read_text())
+    assert old_manifest["status"] == "finished"  # figures drawn after the run, listed too
+    old = old_manifest["files"]
     assert "fig7a_x.png" in old and "log.csv" in old
     (out / "my_notes.txt").write_text("keep me")
     os.utime(out / "my_notes.txt", ns=(1, 1))

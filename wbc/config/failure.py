@@ -20,6 +20,16 @@ stops (``hold_ticks: 0, safe_mode_ticks: 0`` stops at the first failure). A tick
 succeeds is never changed, and it ends the episode: the counts start again at the next failure.
 Every strategy takes the section (``alpha_split`` too: it fails by an exception or non-finite
 torques); ``max_iter`` and ``time_limit`` apply to the QP strategies' solvers only.
+
+Both limits stay unset by default: one ``max_iter`` means different things to each solver, and
+no single value bounds every solver's call to well under a second without breaking another.
+Measured on ``tasks/exo12_wbc_qp.yaml`` (8000 ticks): ProxQP and DAQP accept every tick at
+``max_iter: 50``, OSQP accepts none at 100 (its ADMM needs more). ProxQP has no time limit, and
+on the QP of a robot hit far beyond its capture limit a call with its own limit (10 000 outer
+iterations) ran for minutes; ``max_iter: 50`` bounds such a call to about 0.5 s (the fault
+campaign, ``benchmarks/fault_campaign.py``, runs with it). Ctrl-C does not depend on these
+limits: ``wbc run`` ends within a second even inside a solver call
+(:mod:`wbc.sim.supervisor`).
 """
 
 from __future__ import annotations

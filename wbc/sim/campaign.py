@@ -522,7 +522,10 @@ def _worker(
     runner = EpisodeRunner(presets, seed, duration, solver_max_iter)
     conn.send("ready")
     while True:
-        index = conn.recv()
+        try:
+            index = conn.recv()
+        except EOFError:  # the campaign is gone
+            return
         if index is None:
             return
         try:

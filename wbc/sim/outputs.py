@@ -105,6 +105,7 @@ class OutputFolder:
         self._made = list(made)  # folders this claim created, outermost first
         self._begun = False
         self._meta: dict[str, Any] = {}
+        self._status = "running"
 
     @property
     def made_here(self) -> bool:
@@ -242,7 +243,7 @@ class OutputFolder:
         self.begin()
         if name not in self.created:
             self.created.append(name)
-            self._write_manifest("running")
+            self._write_manifest(self._status)
         target = self.path / name
         try:
             with target.open("x"):
@@ -288,6 +289,7 @@ class OutputFolder:
         os.replace(tmp, manifest)
 
     def _write_manifest(self, status: str) -> None:
+        self._status = status
         record = {
             "kind": _MANIFEST_KIND,
             "version": _MANIFEST_VERSION,

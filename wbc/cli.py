@@ -81,6 +81,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from wbc.sim.runner import LOG_FILE, RUN_FILES, default_out_dir
     from wbc.sim.supervisor import run_supervised
 
+    if args.overwrite and args.out is None:
+        raise ConfigError("--overwrite: only with --out DIR (a default folder is always new)")
     scenario = _load(args.file)
     # Every problem with the output folder is found here, before the robot is loaded.
     if args.out is not None:

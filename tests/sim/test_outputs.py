@@ -274,3 +274,10 @@ def test_scenario_name_with_path_and_300_chars_runs_under_runs(tmp_path: Path) -
     assert not (tmp_path.parent / "x").exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["runs", "scenario.yaml"]
     assert load_scenario(path).name == "q" * 300  # the name itself is kept in the summary
+
+
+def test_overwrite_without_out_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], no_robot_loading: None
+) -> None:
+    assert main(["run", str(_scenario(tmp_path)), "--overwrite"]) == 2
+    assert "--overwrite: only with --out DIR" in _one_line_error(capsys)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -19,11 +19,13 @@ from wbc.exceptions import ConfigError, ModelError, WbcError
 
 if TYPE_CHECKING:
     from wbc.config.scenario import Scenario
+    from wbc.sim.outputs import OutputFolder
 
 __all__ = ["main"]
 
 EXIT_USAGE = 2
 EXIT_FAILURE = 1
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, the shell's convention
 
 
 def _cmd_models(args: argparse.Namespace) -> int:
@@ -98,22 +100,54 @@ def _cmd_run(args: argparse.Namespace) -> int:
         from wbc.report.video import select_headless_gl
 
         select_headless_gl()
-    from wbc.report.fig7 import plot_fig7
-    from wbc.sim.runner import default_out_dir, prepare_run, run_prepared
+    from wbc.report.fig7 import FIG7_FILES
+    from wbc.report.html_report import REPORT_FILE
+    from wbc.report.log_formats import PARQUET_FILE
+    from wbc.report.run_video import VIDEO_FILE
+    from wbc.sim.outputs import OutputFolder
+    from wbc.sim.runner import LOG_FILE, RUN_FILES, default_out_dir
+    from wbc.sim.supervisor import run_supervised
 
+    if args.overwrite and args.out is None:
+        raise ConfigError("--overwrite: only with --out DIR (a default folder is always new)")
     scenario = _load(args.file)
-    out = Path(args.out) if args.out else default_out_dir(scenario)
-    print(f"wbc run {args.file}: output folder {out}", flush=True)
-    prepared = prepare_run(scenario)
-    observers = _attach_observers(args, scenario, prepared, out)
+    # Every problem with the output folder is found here, before the robot is loaded.
+    if args.out is not None:
+        names = (*RUN_FILES, *FIG7_FILES.values(), REPORT_FILE, VIDEO_FILE, PARQUET_FILE)
+        folder = OutputFolder.claim(args.out, overwrite=args.overwrite, names=names)
+    else:
+        folder = default_out_dir(scenario)
+    print(f"wbc run {args.file}: output folder {folder.path}", flush=True)
+    if not getattr(args, "supervise", False):
+        return _run(args, scenario, folder)
+    # The command line: the run in a watched child, so that Ctrl-C ends it within a second
+    # even inside a C call (wbc.sim.supervisor).
+    return run_supervised(lambda: _guarded(_run, args, scenario, folder), folder, LOG_FILE)
+
+
+def _run(args: argparse.Namespace, scenario: Scenario, folder: OutputFolder) -> int:
+    """Run (recording its QPs with ``--record-qps``, watched by the video and the progress
+    bar), print the summary, draw Fig. 7 for a balance-controller run, write the report."""
+    from wbc.report.fig7 import FIG7_FILES, plot_fig7
+    from wbc.report.html_report import REPORT_FILE
+    from wbc.sim.runner import RunInterrupted, prepare_run, run_prepared
+
+    try:
+        prepared = prepare_run(scenario)
+    except KeyboardInterrupt:
+        raise RunInterrupted.before_start(folder) from None
+    except BaseException:
+        folder.abandon()
+        raise
+    observers = _attach_observers(args, scenario, prepared, folder)
     try:
         if args.record_qps:  # every QP the controller solves, to one .npz (wbc bench reads it)
             from wbc.sim.qp_recording import record_prepared
 
-            recorded = record_prepared(scenario, prepared, out, Path(args.record_qps))
+            recorded = record_prepared(scenario, prepared, folder, Path(args.record_qps))
             summary = recorded.summary
         else:
-            summary = run_prepared(scenario, prepared, out)
+            summary = run_prepared(scenario, prepared, folder)
     finally:
         for observer in observers:
             observer.close()
@@ -122,32 +156,42 @@ def _cmd_run(args: argparse.Namespace) -> int:
     for line in summary.lines():
         print(line)
     figures: list[Path] = []
-    if summary.sz_ratio is not None:  # a balance-controller run: the paper's Fig. 7 from its log
-        out_dir = summary.log_path.parent
-        figures = list(plot_fig7(out_dir, summary.push_windows, summary.sz_ratio))
-        for path in figures:
-            print(f"figure        {path}")
-    if args.log_format == "parquet":
-        from wbc.report.log_formats import write_parquet
+    try:
+        if summary.sz_ratio is not None and summary.ticks > 0:  # a balance run: Fig. 7
+            for name in FIG7_FILES.values():
+                folder.new_path(name)  # listed in the manifest before it is drawn
+            figures = list(plot_fig7(folder.path, summary.push_windows, summary.sz_ratio))
+            for path in figures:
+                print(f"figure        {path}")
+        if args.log_format == "parquet":
+            from wbc.report.log_formats import PARQUET_FILE, write_parquet
 
-        print(f"log           {write_parquet(summary.log_path)}")
-    video = next((o.path for o in observers if hasattr(o, "frames")), None)
-    if video is not None:
-        print(f"video         {video}")
-    print(f"report        {_write_report(args.file, scenario, summary, figures, video)}")
+            folder.new_path(PARQUET_FILE)
+            print(f"log           {write_parquet(summary.log_path)}")
+        video = next((o.path for o in observers if hasattr(o, "frames")), None)
+        if video is not None:
+            print(f"video         {video}")
+        folder.new_path(REPORT_FILE)
+        print(f"report        {_write_report(args.file, scenario, summary, figures, video)}")
+    except KeyboardInterrupt:
+        raise KeyboardInterrupt(
+            f"interrupted while writing the figures and the report: the run was complete and "
+            f"{summary.log_path} keeps its {summary.log_rows} rows; a file not finished is "
+            "empty or partial"
+        ) from None
     return 0
 
 
 def _attach_observers(
-    args: argparse.Namespace, scenario: Scenario, prepared: Any, out: Path
+    args: argparse.Namespace, scenario: Scenario, prepared: Any, folder: OutputFolder
 ) -> list[Any]:
     """The run's plant observers: the video (``--video``) and, on a terminal, a progress bar."""
     observers: list[Any] = []
     plant = prepared.plant
     if args.video is not None:
-        from wbc.report.run_video import attach_video
+        from wbc.report.run_video import VIDEO_FILE, attach_video
 
-        path = Path(args.video) if args.video else out / "video.mp4"
+        path = Path(args.video) if args.video else folder.new_path(VIDEO_FILE)
         base = prepared.robot.description.base_body
         observers.append(
             attach_video(plant, prepared.controller, scenario.pushes, path, track_body=base)
@@ -237,7 +281,15 @@ def _parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run a scenario in MuJoCo and print a summary")
     run.add_argument("file", metavar="FILE.yaml")
     run.add_argument(
-        "--out", metavar="DIR", help="output folder (default: a fresh runs/<name>-<time>)"
+        "--out",
+        metavar="DIR",
+        help="output folder, empty or new (default: a new runs/<name>-<time>[-k])",
+    )
+    run.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="with --out: replace the files an earlier wbc run wrote there (its wbc-run.json "
+        "lists them); no other file is touched",
     )
     run.add_argument(
         "--video",
@@ -271,17 +323,25 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``wbc`` command; returns the exit status."""
     args = _parser().parse_args(argv)
+    args.supervise = argv is None  # the real command line (tests call main(argv) in-process)
+    return _guarded(args.func, args)
+
+
+def _guarded(func: Callable[..., int], *args: Any) -> int:
+    """``func(*args)``'s exit status; errors as one ``wbc: error:`` line and their status."""
     try:
-        return int(args.func(args))
+        return int(func(*args))
     except (ConfigError, ModelError) as exc:
         print(f"wbc: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     except WbcError as exc:
         print(f"wbc: error: {exc}", file=sys.stderr)
         return EXIT_FAILURE
-    except KeyboardInterrupt:
-        print("wbc: interrupted (the log keeps every row recorded so far)", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as interrupt:
+        # wbc run's RunInterrupted says what was kept; elsewhere nothing was being written.
+        what = str(interrupt) or "interrupted; nothing was being written"
+        print(f"wbc: {what}", file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

@@ -14,7 +14,6 @@ non-empty ``--out`` folder or an unreadable file: one line ``wbc: error: ...``, 
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from datetime import datetime
 from pathlib import Path

@@ -13,10 +13,12 @@ from pathlib import Path
 
 from wbc.exceptions import WbcError
 
-__all__ = ["LOG_FORMATS", "write_parquet"]
+__all__ = ["LOG_FORMATS", "PARQUET_FILE", "write_parquet"]
 
 #: Values of ``wbc run --log-format``.
 LOG_FORMATS = ("csv", "parquet")
+#: The Parquet log's name, beside ``log.csv``.
+PARQUET_FILE = "log.parquet"
 
 
 def write_parquet(csv_path: Path) -> Path:
@@ -33,6 +35,6 @@ def write_parquet(csv_path: Path) -> Path:
             "--log-format parquet needs pandas and pyarrow: pip install 'wbc[parquet]'"
         ) from exc
     table = pd.read_csv(csv_path, keep_default_na=False, na_values=["nan"])
-    path = csv_path.with_suffix(".parquet")
+    path = csv_path.parent / PARQUET_FILE
     table.to_parquet(path, engine="pyarrow", index=False)
     return path

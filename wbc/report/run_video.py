@@ -17,7 +17,10 @@ import numpy as np
 from wbc.config.scenario import PushConfig
 from wbc.report.video import Arrow, Overlay, VideoWriter
 
-__all__ = ["attach_video"]
+__all__ = ["VIDEO_FILE", "attach_video"]
+
+#: The video's name in a run's output folder (``wbc run --video`` without a path).
+VIDEO_FILE = "video.mp4"
 
 
 class _State(Protocol):

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from wbc.balance.cases import BalanceCase
 from wbc.balance.contact_plan import Phase
-from wbc.config.scenario import ControllerConfig, Scenario
+from wbc.config.scenario import ControllerConfig, PushConfig, Scenario
 from wbc.plant.push import Push
 from wbc.qp.recording import QpContext, QpRecorder
 from wbc.sim.controllers import BalanceRun
@@ -66,12 +66,14 @@ class RunContext:
         self.period = prepared.plant.period
         controller = prepared.controller
         self.balance = controller.controller if isinstance(controller, BalanceRun) else None
-        self.windows = [
-            Push(p.body, tuple(p.point), tuple(p.force), p.start, p.duration).tick_window(  # type: ignore[arg-type]
-                self.period
-            )
-            for p in scenario.pushes
-        ]
+        self.windows = [self._window(p) for p in scenario.pushes]
+
+    def _window(self, push: PushConfig) -> tuple[int, int]:
+        """First tick and one-past-last tick the push acts on (any fraction of a tick)."""
+        point, force = tuple(push.point), tuple(push.force)
+        plant_push = Push(push.body, point, force, push.start, push.duration)  # type: ignore[arg-type]
+        first, weights = plant_push.tick_weights(self.period)
+        return first, first + len(weights)
 
     def __call__(self) -> QpContext:
         t = self.plant.time

@@ -387,13 +387,12 @@ class EpisodeRunner:
         self.duration = duration
         self._cache: dict[str, tuple[PreparedRun, Scenario, PlantSnapshot]] = {}
         self._impulse = np.zeros(3)
-
-        def meter(model: mujoco.MjModel, data: mujoco.MjData) -> None:
-            self._impulse += data.xfrc_applied[:, :3].sum(axis=0) * model.opt.timestep
-
         for preset in self.presets:
             self._prepared(preset)
-        mujoco.set_mjcb_control(meter)  # after the setup: model compilation runs it too
+
+    def _meter(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        """``mjcb_control``: called in every physics step, installed only during an episode."""
+        self._impulse += data.xfrc_applied[:, :3].sum(axis=0) * model.opt.timestep
 
     def _prepared(self, preset: str) -> tuple[PreparedRun, Scenario]:
         if preset not in self._cache:
@@ -454,6 +453,7 @@ class EpisodeRunner:
             else 0.0
         )
         t0 = time.perf_counter()
+        mujoco.set_mjcb_control(self._meter)  # global: removed again below
         try:
             summary = run_prepared(scenario, run, folder / "run")
         except SimulationDiverged as error:
@@ -481,6 +481,7 @@ class EpisodeRunner:
                 requested,
             )
         finally:
+            mujoco.set_mjcb_control(None)
             wall = time.perf_counter() - t0
             balance.strategy = strategy
         measured = self._impulse.copy()

@@ -1,0 +1,25 @@
+# The default comparison of `wbc compare`: the three distribution strategies on exo12, each from
+# its shipped preset (tasks/exo12_<strategy>.yaml, its pushes replaced by the campaign's), pushed
+# once at the phantom's centre from 16 directions; in each direction the largest impulse the
+# robot survives (comes back to rest in double support within `recovery`) is found by bisection
+# to 5 %, and drawn with the ideal linear inverted pendulum's limit (same robot, stance, push
+# duration, COP in the soles, one step within the step planner's box and minimum step time).
+name: default
+robot: exo12
+presets: ..                   # tasks/, from this file's folder
+strategies:
+  - {strategy: alpha_split}
+  - {strategy: wrench_qp}     # the preset's solver (proxqp)
+  - {strategy: wbc_qp}        # the preset's solver (proxqp)
+directions: 16                # θ_k = 2πk/16; 0 forward (+x), 90° left (+y)
+push:
+  body: phantom
+  point: [0.0, 0.0, 0.0]      # body frame [m]
+  start: 0.3                  # after settling, quiet stance [s]
+  duration: 0.1               # [s]; the force is J / duration
+recovery: 1.5                 # [s] after the push to come to rest, else the run counts as fallen
+rest: {speed: 0.05, hold: 0.1}  # at rest: COM speed < 0.05 m/s for 0.1 s, ICP in the SP
+bisection:
+  tolerance: 0.05             # final bracket hi - lo <= 5 % of hi
+  upper: 1.0                  # first bracket [0, LIP limit]
+  max_runs: 12

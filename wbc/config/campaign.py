@@ -1,0 +1,337 @@
+"""The campaign file of ``wbc compare``: strategies, push directions, bisection and robustness axes.
+
+A campaign (``tasks/campaigns/<name>.yaml``) runs the same push-recovery experiment with every
+listed strategy (and solver) and finds, for each push direction, the largest impulse the robot
+survives. Each run starts from a shipped preset scenario (``<presets>/<robot>_<strategy>.yaml``,
+``presets`` relative to the campaign file) with its pushes replaced by the campaign's single
+push. Example::
+
+    name: default
+    robot: exo12
+    presets: ..                      # folder of the preset scenarios, from this file's folder
+    strategies:
+      - {strategy: alpha_split}
+      - {strategy: wrench_qp, solver: daqp}
+    directions: 16                   # push directions θ_k = 2πk/16 in the ground plane
+    push: {body: phantom, point: [0, 0, 0], start: 0.3, duration: 0.1}   # [m], [s]
+    recovery: 1.5                    # time after the push to come to rest [s]
+    bisection: {tolerance: 0.05, max_runs: 12}
+    axes:                            # each value one more capture-region plot
+      friction: [0.5, 0.3]
+
+Robustness axes (:class:`Axes`) are swept one at a time around the nominal
+:class:`Condition`: the nominal condition, then each value of each axis with the others
+nominal. This package describes and runs nothing (:mod:`wbc.campaign` runs it).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import Field, PrivateAttr, ValidationInfo, field_validator, model_validator
+
+from wbc.config.fields import (
+    Fraction,
+    Name,
+    NonNegativeFloat,
+    NonNegativeInt,
+    PositiveFloat,
+    PositiveInt,
+    Record,
+    Vector3,
+    config_value_error,
+    expect,
+)
+from wbc.config.strategies import resolve_solver_name
+from wbc.config.validation import validate
+from wbc.config.yaml_source import ConfigSource, load_yaml
+
+__all__ = [
+    "STRATEGIES",
+    "Axes",
+    "BisectionConfig",
+    "Campaign",
+    "CampaignPush",
+    "Condition",
+    "RestConfig",
+    "StrategyEntry",
+    "load_campaign",
+]
+
+STRATEGIES = ("alpha_split", "wrench_qp", "wbc_qp")
+"""Distribution strategies a campaign compares (those with a balance layer)."""
+
+_QP_STRATEGIES = ("wrench_qp", "wbc_qp")
+
+
+class StrategyEntry(Record):
+    """One compared controller: a strategy, optionally another solver or preset file.
+
+    Attributes:
+        strategy: ``alpha_split``, ``wrench_qp`` or ``wbc_qp``.
+        solver: QP solver (qpsolvers name); None keeps the preset's. Not for ``alpha_split``.
+        preset: preset scenario file name in the campaign's ``presets`` folder; None:
+            ``<robot>_<strategy>.yaml``.
+    """
+
+    strategy: Literal["alpha_split", "wrench_qp", "wbc_qp"]
+    solver: Name | None = None
+    preset: Name | None = None
+
+    @field_validator("solver")
+    @classmethod
+    def _check_solver(cls, value: str | None, info: ValidationInfo) -> str | None:
+        """Resolve aliases; check against the context's ``solvers`` when given."""
+        if value is None:
+            return None
+        available = (info.context or {}).get("solvers")
+        return resolve_solver_name(value, None if available is None else tuple(available))
+
+    @model_validator(mode="after")
+    def _solver_needs_qp(self) -> StrategyEntry:
+        """``alpha_split`` solves no QP: a solver there is a mistake."""
+        if self.solver is not None and self.strategy not in _QP_STRATEGIES:
+            raise config_value_error(
+                f"strategy {self.strategy} solves no QP",
+                key_path=("solver",),
+                allowed=_QP_STRATEGIES,
+                allowed_label="strategies with a solver",
+            )
+        return self
+
+    @property
+    def label(self) -> str:
+        """``wbc_qp`` or ``wbc_qp/daqp`` (with its solver when one is given)."""
+        return self.strategy if self.solver is None else f"{self.strategy}/{self.solver}"
+
+
+class CampaignPush(Record):
+    """The single push of every run: on ``body`` at ``point`` (body frame [m]), from ``start``
+    for ``duration`` [s], horizontal, of constant force :math:`F = J/T\\,(\\cos\\theta,
+    \\sin\\theta, 0)` for impulse J [N s] and direction θ."""
+
+    body: Name = "phantom"
+    point: Vector3 = (0.0, 0.0, 0.0)
+    start: NonNegativeFloat = 0.3
+    duration: PositiveFloat = 0.1
+
+
+class BisectionConfig(Record):
+    """Search of the largest survived impulse in one direction.
+
+    The bracket starts at ``[0, upper · J_LIP(θ)]`` (J_LIP: the ideal LIP's limit in that
+    direction, :mod:`wbc.campaign.lip_limit`) and is halved until
+    ``hi - lo <= tolerance · hi``; if the robot survives at the upper end, it doubles.
+
+    Attributes:
+        tolerance: relative bracket width at the end (0 < t <= 1).
+        upper: first upper end, as a fraction of the LIP limit (> 0).
+        max_runs: most runs of one chain.
+    """
+
+    tolerance: Fraction = 0.05
+    upper: PositiveFloat = 1.0
+    max_runs: PositiveInt = 12
+
+
+class RestConfig(Record):
+    """When a run counts as recovered: after the push, in double support with no step planned,
+    the ICP inside the support polygon and the COM's horizontal speed below ``speed`` [m/s], for
+    ``hold`` [s] without a break."""
+
+    speed: PositiveFloat = 0.05
+    hold: PositiveFloat = 0.1
+
+
+class Condition(Record):
+    """The values of every robustness axis in one run (the defaults: nominal).
+
+    Attributes:
+        push_body: body pushed; None: the campaign push's.
+        push_start: push start [s]; None: the campaign push's.
+        push_duration: push duration [s]; None: the campaign push's.
+        operator_mass: the controller's model has the operator (phantom) body's mass and
+            inertia scaled by this, the plant has the true one (so both mass and COM are off).
+        friction: ground friction coefficient μ of the plant's contacts; None: the model's.
+        noise_q: standard deviation of the Gaussian noise on the measured joint angles [rad].
+        noise_v: ... on the measured joint velocities [rad/s].
+        delay: control ticks between the measurement and its use (0 or 1).
+        torque_scale: the motors' torque limits scaled by this (plant clamp and, for
+            ``wbc_qp``, its torque-limit constraint).
+    """
+
+    push_body: Name | None = None
+    push_start: NonNegativeFloat | None = None
+    push_duration: PositiveFloat | None = None
+    operator_mass: PositiveFloat = 1.0
+    friction: PositiveFloat | None = None
+    noise_q: NonNegativeFloat = 0.0
+    noise_v: NonNegativeFloat = 0.0
+    delay: NonNegativeInt = 0
+    torque_scale: Fraction = 1.0
+
+    @field_validator("delay")
+    @classmethod
+    def _one_tick_at_most(cls, value: int) -> int:
+        """A delay of 0 or 1 tick."""
+        if value > 1:
+            raise config_value_error(f"expected 0 or 1 tick, got {value}", allowed=(0, 1))
+        return value
+
+    def label(self, nominal: Condition) -> str:
+        """``nominal``, or the axis values that differ from ``nominal``: ``friction=0.3``."""
+        changed = [
+            f"{key}={value:g}" if isinstance(value, float) else f"{key}={value}"
+            for key, value in self.model_dump().items()
+            if value != getattr(nominal, key)
+        ]
+        return ", ".join(changed) if changed else "nominal"
+
+
+def _values(item: Any, description: str) -> Any:
+    return Annotated[tuple[item, ...], expect(description)]
+
+
+class Axes(Record):
+    """Robustness axes: each a list of :class:`Condition` values swept one at a time."""
+
+    push_body: _values(Name, "a list of body names") = ()
+    push_start: _values(NonNegativeFloat, "a list of numbers >= 0") = ()
+    push_duration: _values(PositiveFloat, "a list of numbers > 0") = ()
+    operator_mass: _values(PositiveFloat, "a list of numbers > 0") = ()
+    friction: _values(PositiveFloat, "a list of numbers > 0") = ()
+    noise_q: _values(NonNegativeFloat, "a list of numbers >= 0") = ()
+    noise_v: _values(NonNegativeFloat, "a list of numbers >= 0") = ()
+    delay: _values(NonNegativeInt, "a list of 0 or 1") = ()
+    torque_scale: _values(Fraction, "a list of numbers > 0 and <= 1") = ()
+
+    @model_validator(mode="after")
+    def _check_values(self) -> Axes:
+        """Each value must be valid for its :class:`Condition` field."""
+        for key in type(self).model_fields:
+            for index, value in enumerate(getattr(self, key)):
+                try:
+                    Condition.model_validate({key: value})
+                except ValueError:
+                    raise config_value_error(
+                        f"{value!r} is not a valid {key}", key_path=(key, index)
+                    ) from None
+        return self
+
+
+class Campaign(Record):
+    """A complete campaign file (``name`` defaults to the file stem).
+
+    Attributes:
+        name: campaign name (its output folder's marker).
+        robot: the robot of every preset.
+        presets: folder of the preset scenarios, relative to the campaign file.
+        strategies: the compared controllers (distinct labels).
+        directions: number of push directions, :math:`\\theta_k = 2\\pi k / n` (0: forward,
+            +x; π/2: left, +y).
+        push: the single push.
+        recovery: time after the push's end the robot has to come to rest [s].
+        rest: the recovered criterion.
+        bisection: the search of the largest survived impulse.
+        condition: the nominal condition (every axis at its nominal value).
+        axes: the robustness axes.
+        seed: seed of the measurement noise (each run's own generator is seeded by it and
+            the run's configuration hash).
+    """
+
+    name: Name
+    robot: Name = "exo12"
+    presets: Name = ".."
+    strategies: Annotated[tuple[StrategyEntry, ...], expect("a list of mappings")] = Field(
+        min_length=1
+    )
+    directions: PositiveInt = 16
+    push: CampaignPush = Field(default_factory=CampaignPush)
+    recovery: PositiveFloat = 1.5
+    rest: RestConfig = Field(default_factory=RestConfig)
+    bisection: BisectionConfig = Field(default_factory=BisectionConfig)
+    condition: Condition = Field(default_factory=Condition)
+    axes: Axes = Field(default_factory=Axes)
+    seed: NonNegativeInt = 0
+    _source: ConfigSource | None = PrivateAttr(default=None)
+
+    @property
+    def source(self) -> ConfigSource:
+        """The file this campaign was read from (``<campaign NAME>`` if built in code)."""
+        return self._source or ConfigSource(Path(f"<campaign {self.name}>"), {})
+
+    @property
+    def presets_dir(self) -> Path:
+        """The preset folder, from the campaign file's folder (the working folder if none)."""
+        base = self._source.path.parent if self._source is not None else Path()
+        return base / self.presets
+
+    def preset_path(self, entry: StrategyEntry) -> Path:
+        """The preset scenario of ``entry``."""
+        return self.presets_dir / (entry.preset or f"{self.robot}_{entry.strategy}.yaml")
+
+    def conditions(self) -> tuple[Condition, ...]:
+        """The nominal condition, then each axis value with the other axes nominal."""
+        out = [self.condition]
+        for key in Axes.model_fields:
+            for value in getattr(self.axes, key):
+                changed = self.condition.model_copy(update={key: value})
+                if changed not in out:
+                    out.append(changed)
+        return tuple(out)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _default_name(cls, data: Any, info: ValidationInfo) -> Any:
+        """Use the file stem as the name when the file gives none."""
+        source = (info.context or {}).get("source")
+        if isinstance(data, dict) and "name" not in data and isinstance(source, ConfigSource):
+            return {"name": source.path.stem, **data}
+        return data
+
+    @field_validator("robot")
+    @classmethod
+    def _check_robot(cls, value: str, info: ValidationInfo) -> str:
+        """Accept only the context's ``robots`` when given."""
+        robots = (info.context or {}).get("robots")
+        if robots is not None and value not in robots:
+            raise config_value_error(f"{value!r} is not a robot", allowed=robots)
+        return value
+
+    @model_validator(mode="after")
+    def _check_and_attach_source(self, info: ValidationInfo) -> Campaign:
+        """Distinct strategy labels; remember the source file."""
+        seen: list[str] = []
+        for index, entry in enumerate(self.strategies):
+            if entry.label in seen:
+                raise config_value_error(
+                    f"{entry.label} is listed twice", key_path=("strategies", index)
+                )
+            seen.append(entry.label)
+        source = (info.context or {}).get("source")
+        if isinstance(source, ConfigSource):
+            self._source = source
+        return self
+
+
+def load_campaign(
+    path: str | Path,
+    *,
+    robots: Sequence[str] | None = None,
+    solvers: Sequence[str] | None = None,
+) -> Campaign:
+    """Read and validate a campaign file.
+
+    Args:
+        path: the YAML file; shown in messages exactly as given.
+        robots: robot names to accept (``None``: not checked here).
+        solvers: QP solver names to accept (``None``: not checked here).
+
+    Raises:
+        ConfigError: one line ``file:line: key.path: problem[; allowed: ...]``.
+    """
+    data, source = load_yaml(path, mapping=True)
+    context = {"robots": robots, "solvers": solvers}
+    return validate(Campaign, data, source, context={k: v for k, v in context.items() if v})

@@ -17,8 +17,12 @@ push:
   point: [0.0, 0.0, 0.0]      # body frame [m]
   start: 0.3                  # after settling, quiet stance [s]
   duration: 0.1               # [s]; the force is J / duration
-recovery: 1.5                 # [s] after the push to come to rest, else the run counts as fallen
-rest: {speed: 0.05, hold: 0.1}  # at rest: COM speed < 0.05 m/s for 0.1 s, ICP in the SP
+recovery: 2.0                 # [s] after the push to come to rest, else the run counts as fallen
+outcome:
+  rest_speed: 0.1             # stood: at rest (COM < 0.1 m/s, ICP in the SP, double support) ...
+  rest_hold: 0.1              # ... for 0.1 s [s]
+  fall_tilt: 45.0             # fell: base tilted more than 45° (or the plant's own criteria) [deg]
+  max_iter: 1000              # every QP solver call bounded (deterministic, unlike a time limit)
 bisection:
   tolerance: 0.05             # final bracket hi - lo <= 5 % of hi
   upper: 1.0                  # first bracket [0, LIP limit]

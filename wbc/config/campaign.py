@@ -14,7 +14,7 @@ push. Example::
       - {strategy: wrench_qp, solver: daqp}
     directions: 16                   # push directions θ_k = 2πk/16 in the ground plane
     push: {body: phantom, point: [0, 0, 0], start: 0.3, duration: 0.1}   # [m], [s]
-    recovery: 1.5                    # time after the push to come to rest [s]
+    recovery: 2.0                    # time after the push to come to rest [s]
     bisection: {tolerance: 0.05, max_runs: 12}
     axes:                            # each value one more capture-region plot
       friction: [0.5, 0.3]
@@ -43,6 +43,7 @@ from wbc.config.fields import (
     Vector3,
     config_value_error,
     expect,
+    number,
 )
 from wbc.config.strategies import resolve_solver_name
 from wbc.config.validation import validate
@@ -55,7 +56,7 @@ __all__ = [
     "Campaign",
     "CampaignPush",
     "Condition",
-    "RestConfig",
+    "OutcomeConfig",
     "StrategyEntry",
     "load_campaign",
 ]
@@ -136,13 +137,23 @@ class BisectionConfig(Record):
     max_runs: PositiveInt = 12
 
 
-class RestConfig(Record):
-    """When a run counts as recovered: after the push, in double support with no step planned,
-    the ICP inside the support polygon and the COM's horizontal speed below ``speed`` [m/s], for
-    ``hold`` [s] without a break."""
+class OutcomeConfig(Record):
+    """How a run ends.
 
-    speed: PositiveFloat = 0.05
-    hold: PositiveFloat = 0.1
+    Attributes:
+        rest_speed, rest_hold: stood (recovered) once, after the push, the robot is in double
+            support with no step planned, the ICP inside the support polygon and the COM's
+            horizontal speed below ``rest_speed`` [m/s], for ``rest_hold`` [s] without a break.
+        fall_tilt: fell once the base tilts more than this from upright [deg] (besides the
+            plant's own fall criteria), so that a run ends before the robot lies on the ground.
+        max_iter: iteration limit of every QP solver call (the failure policy's ``max_iter``,
+            deterministic, unlike a time limit); None: the preset's.
+    """
+
+    rest_speed: PositiveFloat = 0.1
+    rest_hold: PositiveFloat = 0.1
+    fall_tilt: number(gt=0, le=90) = 45.0
+    max_iter: PositiveInt | None = 1000
 
 
 class Condition(Record):
@@ -233,7 +244,7 @@ class Campaign(Record):
             +x; π/2: left, +y).
         push: the single push.
         recovery: time after the push's end the robot has to come to rest [s].
-        rest: the recovered criterion.
+        outcome: how a run ends (stood, fell).
         bisection: the search of the largest survived impulse.
         condition: the nominal condition (every axis at its nominal value).
         axes: the robustness axes.
@@ -249,8 +260,8 @@ class Campaign(Record):
     )
     directions: PositiveInt = 16
     push: CampaignPush = Field(default_factory=CampaignPush)
-    recovery: PositiveFloat = 1.5
-    rest: RestConfig = Field(default_factory=RestConfig)
+    recovery: PositiveFloat = 2.0
+    outcome: OutcomeConfig = Field(default_factory=OutcomeConfig)
     bisection: BisectionConfig = Field(default_factory=BisectionConfig)
     condition: Condition = Field(default_factory=Condition)
     axes: Axes = Field(default_factory=Axes)

@@ -1,4 +1,4 @@
-"""The ``wbc`` command line: ``models``, ``validate``, ``run``.
+"""The ``wbc`` command line: ``models``, ``validate``, ``run``, ``compare``.
 
 Mistakes in files or arguments are printed as one line on stderr, ``wbc: error: ...``, with exit
 status 2 and no traceback. A simulation that diverges exits with status 1. ``run`` prints the
@@ -91,6 +91,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_compare(args: argparse.Namespace) -> int:
+    """``wbc compare CAMPAIGN.yaml``: see :mod:`wbc.campaign.cli_compare`."""
+    from wbc.campaign.cli_compare import compare
+
+    return compare(
+        args.file, args.out, workers=args.workers, dask=args.dask, scheduler=args.scheduler
+    )
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="wbc", description="Whole-body balance control: robots, scenarios, runs."
@@ -108,6 +117,17 @@ def _parser() -> argparse.ArgumentParser:
         "--out", metavar="DIR", help="output folder (default: a fresh runs/<name>-<time>)"
     )
     run.set_defaults(func=_cmd_run)
+    compare = sub.add_parser(
+        "compare", help="capture regions of the strategies against the ideal LIP (a campaign)"
+    )
+    compare.add_argument("file", metavar="CAMPAIGN.yaml")
+    compare.add_argument(
+        "--out", metavar="DIR", help="output folder (default: a fresh runs/<name>-<time>)"
+    )
+    compare.add_argument("--workers", type=int, help="worker processes (default: every core)")
+    compare.add_argument("--dask", action="store_true", help="run on a local Dask cluster")
+    compare.add_argument("--scheduler", metavar="ADDRESS", help="run on this Dask scheduler")
+    compare.set_defaults(func=_cmd_compare)
     return parser
 
 

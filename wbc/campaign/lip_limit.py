@@ -192,7 +192,9 @@ def ray_interval(polygon: ConvexPolygon, u: np.ndarray) -> tuple[float, float] |
     return (lo, hi) if lo <= hi else None
 
 
-def capture_impulse(problem: LipProblem, theta: float, cases: list[StepCase] | None = None) -> float:
+def capture_impulse(
+    problem: LipProblem, theta: float, cases: list[StepCase] | None = None
+) -> float:
     """:math:`J_{LIP}(\\theta)` [N s]: the largest impulse in direction θ (0: +x, π/2: +y)
     such that every smaller one is captured, in place or with one step."""
     u = np.array([math.cos(theta), math.sin(theta)])

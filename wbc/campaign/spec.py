@@ -134,9 +134,7 @@ def build_spec(
     if isinstance(controller, WbcQpConfig) and condition.torque_scale != 1.0:
         limits = controller.constraints.torque_limits
         scaled = limits.model_copy(update={"scale": limits.scale * condition.torque_scale})
-        update["constraints"] = controller.constraints.model_copy(
-            update={"torque_limits": scaled}
-        )
+        update["constraints"] = controller.constraints.model_copy(update={"torque_limits": scaled})
     if update:
         controller = controller.model_copy(update=update)
     run = scenario.model_copy(

@@ -1,0 +1,189 @@
+"""The ideal LIP's capture limit against an independent numerical integration of the LIP.
+
+The closed form (:mod:`wbc.campaign.lip_limit`) uses the exponential solution of the ICP
+dynamics and Minkowski sums of the support polygons. Here instead:
+
+* the LIP :math:`\\ddot x = \\omega^2 (x - p) + F/m` is integrated with ``solve_ivp``, and the
+  ICP at the deadline is checked against the closed form for random COPs and pushes;
+* its response to unit inputs (initial ICP, COP before and after lift-off, push force) is
+  integrated numerically; with those coefficients, capture is a linear feasibility problem over
+  convex combinations of the polygons' vertices (``linprog``): at 1.02 J_LIP no case (in place,
+  any support foot and lift-off time) is feasible; at 0.98 J_LIP one is, and its witness (COPs,
+  landing offset) integrated with ``solve_ivp`` puts the ICP inside the new support polygon.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import linprog
+
+from wbc.balance.polygon import ConvexPolygon
+from wbc.campaign.lip_limit import LipProblem, capture_impulse, capture_region, lip_problem
+from wbc.config.scenario import load_scenario
+from wbc.model.robot import load_robot
+
+from conftest import get_robot
+
+TASKS = Path(__file__).resolve().parents[2] / "tasks"
+DIRECTIONS = [0.0, math.pi / 4, math.pi / 2, 5 * math.pi / 4, 1.75 * math.pi]
+
+
+@pytest.fixture(scope="module")
+def problem() -> LipProblem:
+    robot = get_robot("exo12")
+    return lip_problem(robot, load_scenario(TASKS / "exo12_alpha_split.yaml"), 0.1)
+
+
+def _integrate(problem: LipProblem, x0, segments, t_end, force):
+    """ICP at ``t_end`` of the 2-D LIP from rest at ``x0``; ``segments``: [(t_start, p)], push
+    ``force`` (2,) [N] on [0, T]. Integrated piece by piece between the input's breakpoints."""
+    w, m, T = problem.omega, problem.mass, problem.push_duration
+    marks = sorted({0.0, T, t_end, *(t for t, _ in segments)})
+    marks = [t for t in marks if t <= t_end]
+    y = np.array([*x0, 0.0, 0.0])
+    for a, b in zip(marks[:-1], marks[1:], strict=True):
+        p = next(pp for t, pp in reversed(segments) if t <= a + 1e-12)
+        f = force if a < T - 1e-12 else np.zeros(2)
+
+        def rhs(_t, s, p=p, f=f):
+            return np.array([s[2], s[3], *(w * w * (s[:2] - p) + f / m)])
+
+        y = solve_ivp(rhs, (a, b), y, rtol=1e-11, atol=1e-12).y[:, -1]
+    return y[:2] + y[2:] / w
+
+
+def test_closed_form_icp_matches_integration(problem: LipProblem) -> None:
+    rng = np.random.default_rng(1)
+    w, m, T = problem.omega, problem.mass, problem.push_duration
+    for _ in range(5):
+        p, F, x0 = rng.normal(0, 0.1, 2), rng.normal(0, 300, 2), rng.normal(0, 0.02, 2)
+        closed = p + (x0 - p) * math.exp(w * T) + F / (m * w * w) * (math.exp(w * T) - 1)
+        numeric = _integrate(problem, x0, [(0.0, p)], T, F)
+        np.testing.assert_allclose(closed, numeric, atol=1e-8)
+
+
+def _coefficients(problem: LipProblem, t_lift: float | None, t_end: float):
+    """Scalars (a, b1, b2, g) with ICP(t_end) = a ξ0 + b1 p1 + b2 p2 + g J u, from the
+    integrated responses to unit inputs (1-D: the LIP's axes are decoupled)."""
+    e = np.array([1.0, 0.0])
+    zero = np.zeros(2)
+    seg = (lambda p1, p2: [(0.0, p1)]) if t_lift is None else (
+        lambda p1, p2: [(0.0, p1), (t_lift, p2)]
+    )
+    a = _integrate(problem, e, seg(zero, zero), t_end, zero)[0]
+    b1 = _integrate(problem, zero, seg(e, zero), t_end, zero)[0]
+    b2 = 0.0 if t_lift is None else _integrate(problem, zero, seg(zero, e), t_end, zero)[0]
+    g = _integrate(problem, zero, seg(zero, zero), t_end, e / problem.push_duration)[0]
+    return a, b1, b2, g
+
+
+def _feasible(problem: LipProblem, case, impulse: float, u: np.ndarray, coef):
+    """LP: ICP(t_end) = a ξ0 + b1 p1 + b2 p2 + g J u equals a point of the target set, every
+    point a convex combination of vertices. Returns the witness or None."""
+    a, b1, b2, g = coef
+    sp = problem.support_polygon.vertices
+    if case is None:  # in place: p1 in SP, ICP(T) = s in SP
+        blocks = [(b1, sp), (-1.0, sp)]
+        sums = [len(sp), len(sp)]
+        free = []
+    else:  # p1 in SP, p2 in S_k, ICP = s + y, s in S_k, y = Σ w_i δ_i with Σ w_i <= 1
+        sole = problem.soles[case].vertices
+        box = problem.step_box(case).vertices
+        blocks = [(b1, sp), (b2, sole), (-1.0, sole)]
+        sums = [len(sp), len(sole), len(sole)]
+        free = [(-1.0, box)]
+    columns = [coef_ * v for coef_, v in blocks] + [coef_ * v for coef_, v in free]
+    A = np.hstack([c.T for c in columns])  # (2, n)
+    rhs = -(a * problem.icp0 + g * impulse * u)
+    n = A.shape[1]
+    A_eq, b_eq = [A], [rhs]
+    start = 0
+    for count in sums:
+        row = np.zeros(n)
+        row[start : start + count] = 1.0
+        A_eq.append(row[None, :])
+        b_eq.append(np.array([1.0]))
+        start += count
+    A_ub, b_ub = None, None
+    if free:
+        row = np.zeros(n)
+        row[start:] = 1.0
+        A_ub, b_ub = row[None, :], np.array([1.0])
+    res = linprog(
+        np.zeros(n), A_ub=A_ub, b_ub=b_ub, A_eq=np.vstack(A_eq), b_eq=np.concatenate(b_eq),
+        bounds=(0, None), method="highs",
+    )
+    if res.status != 0:
+        return None
+    x, out, start = res.x, [], 0
+    for (_, v), count in zip(blocks, sums, strict=True):
+        out.append(x[start : start + count] @ v)
+        start += count
+    if free:
+        weights = x[start:]
+        out.append((weights, free[0][1]))
+    return out
+
+
+def _cases(problem: LipProblem):
+    earliest = max(0.0, problem.t_s - problem.swing_duration)
+    yield None, None, problem.push_duration
+    for k in (0, 1):
+        for extra in problem.lift_grid:
+            t_lift = earliest + extra
+            yield k, t_lift, max(t_lift + problem.swing_duration, problem.t_s, problem.push_duration)
+
+
+@pytest.fixture(scope="module")
+def coefficients(problem: LipProblem) -> dict:
+    """The integrated unit responses of every case, once for every direction."""
+    return {(k, t): _coefficients(problem, t, t_end) for k, t, t_end in _cases(problem)}
+
+
+@pytest.mark.parametrize("theta", DIRECTIONS)
+def test_lip_limit_against_integration(
+    problem: LipProblem, coefficients: dict, theta: float
+) -> None:
+    u = np.array([math.cos(theta), math.sin(theta)])
+    limit = capture_impulse(problem, theta)
+    assert limit > 0.0
+    cases = list(_cases(problem))
+    coefs = coefficients
+    # Above the limit: no way to capture.
+    for k, t_lift, _ in cases:
+        assert _feasible(problem, k, 1.02 * limit, u, coefs[(k, t_lift)]) is None, (k, t_lift)
+    # Below it: a witness, whose trajectory integrated ends inside the new support polygon.
+    for k, t_lift, t_end in cases:
+        witness = _feasible(problem, k, 0.98 * limit, u, coefs[(k, t_lift)])
+        if witness is None:
+            continue
+        force = 0.98 * limit * u / problem.push_duration
+        if k is None:
+            icp = _integrate(problem, problem.icp0, [(0.0, witness[0])], t_end, force)
+            target = problem.support_polygon
+        else:
+            p1, p2, _, (weights, box) = witness
+            icp = _integrate(problem, problem.icp0, [(0.0, p1), (t_lift, p2)], t_end, force)
+            delta = weights @ box / max(weights.sum(), 1e-12)
+            sole = problem.soles[k].vertices
+            target = ConvexPolygon.hull(np.vstack([sole, sole + delta]))
+        assert target.signed_distance(icp) >= -1e-6
+        break
+    else:
+        pytest.fail(f"no capture found at 0.98 of the limit {limit:.1f} N s")
+
+
+def test_region_is_symmetric_in_a_mirrored_stance() -> None:
+    """A side-by-side stance is mirror-symmetric about the x axis: J(θ) = J(-θ)."""
+    robot = load_robot("exo12")
+    scenario = load_scenario(TASKS / "exo12_alpha_split.yaml")
+    stance = scenario.stance.model_copy(update={"layout": "side_by_side", "stagger": 0.0})
+    problem = lip_problem(robot, scenario.model_copy(update={"stance": stance}), 0.1)
+    thetas = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    region = capture_region(problem, thetas)
+    np.testing.assert_allclose(region[1:], region[1:][::-1], rtol=1e-6)

@@ -2,7 +2,8 @@
 
 A chain starts with the bracket :math:`[lo, hi] = [0, J_0]` (``J_0`` = ``upper`` · the LIP
 limit), assuming ``lo`` survived and ``hi`` did not, and probes the middle until
-:math:`hi - lo \\le tol\\cdot hi`. If every probe survived up to the end, ``hi`` itself is
+:math:`hi - lo \\le tol\\cdot hi` (or :math:`hi \\le tol \\cdot J_0`: nothing measurable
+survives). If every probe survived up to the end, ``hi`` itself is
 run; if it survives too, the bracket doubles (``[hi, 2 hi]``). The answer is ``lo``: the largest
 impulse seen to survive (0 if none did). Each chain is independent of the others, so the chains
 of every (strategy, condition, direction) run concurrently, one probe at a time each.
@@ -42,7 +43,10 @@ class Chain:
 
     @property
     def narrow(self) -> bool:
-        """The bracket is within the tolerance."""
+        """The bracket is within the tolerance, or below ``tolerance · upper`` altogether
+        (nothing measurable survives)."""
+        if self.hi <= self.tolerance * self.upper:
+            return True
         return self.hi - self.lo <= self.tolerance * self.hi
 
     @property

@@ -1,0 +1,41 @@
+"""The bisection chain against a known threshold (no simulation)."""
+
+from __future__ import annotations
+
+import pytest
+
+from wbc.campaign.bisection import Chain
+
+
+def _search(threshold: float, upper: float, tolerance: float = 0.05) -> Chain:
+    chain = Chain(upper, tolerance, max_runs=30)
+    while (impulse := chain.next_impulse()) is not None:
+        chain.record(impulse, impulse <= threshold)
+    return chain
+
+
+@pytest.mark.parametrize("threshold", [3.0, 37.0, 61.0, 99.0])
+def test_brackets_the_threshold_to_the_tolerance(threshold: float) -> None:
+    chain = _search(threshold, upper=100.0)
+    assert chain.lo <= threshold < chain.hi
+    assert chain.hi - chain.lo <= 0.05 * chain.hi
+    assert chain.result == chain.lo
+    assert all((j <= threshold) == stood for j, stood in chain.probes)
+
+
+def test_upper_end_that_survives_doubles_the_bracket() -> None:
+    chain = _search(250.0, upper=100.0)
+    assert chain.lo <= 250.0 < chain.hi and chain.hi - chain.lo <= 0.05 * chain.hi
+    assert (100.0, True) in chain.probes and (200.0, True) in chain.probes
+
+
+def test_nothing_survives_gives_zero_and_stops() -> None:
+    chain = _search(0.0, upper=100.0)
+    assert chain.result == 0.0 and len(chain.probes) < 30
+
+
+def test_max_runs_bounds_a_chain() -> None:
+    chain = Chain(100.0, 1e-9, max_runs=4)
+    while (impulse := chain.next_impulse()) is not None:
+        chain.record(impulse, True)
+    assert len(chain.probes) == 4

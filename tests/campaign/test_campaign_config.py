@@ -1,0 +1,109 @@
+"""The campaign file: the shipped default, one-line located errors, output-folder rules, keys."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from wbc.campaign.cli_compare import MARKER_FILE, output_folder
+from wbc.campaign.spec import build_spec
+from wbc.campaign.store import ResultStore
+from wbc.cli import main
+from wbc.config.campaign import load_campaign
+from wbc.exceptions import ConfigError
+
+ROOT = Path(__file__).resolve().parents[2]
+DEFAULT = ROOT / "tasks" / "campaigns" / "default.yaml"
+
+
+def _write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "campaign.yaml"
+    path.write_text(text)
+    return path
+
+
+def test_default_campaign_compares_the_three_strategies_on_exo12() -> None:
+    campaign = load_campaign(DEFAULT)
+    assert [e.label for e in campaign.strategies] == ["alpha_split", "wrench_qp", "wbc_qp"]
+    assert campaign.robot == "exo12" and campaign.directions == 16
+    assert campaign.bisection.tolerance == 0.05
+    for entry in campaign.strategies:
+        assert campaign.preset_path(entry).resolve() == ROOT / "tasks" / f"exo12_{entry.strategy}.yaml"
+    assert len(campaign.conditions()) == 1
+
+
+@pytest.mark.parametrize(
+    ("text", "where", "message"),
+    [
+        (
+            "strategies:\n  - {strategy: alpha_splitt}\n",
+            ":2: strategies[0].strategy:",
+            "'alpha_splitt' is not a valid strategy; allowed: alpha_split, wrench_qp, wbc_qp",
+        ),
+        (
+            "strategies:\n  - {strategy: alpha_split, solver: daqp}\n",
+            ":2: strategies[0].solver:",
+            "strategy alpha_split solves no QP; strategies with a solver: wrench_qp, wbc_qp",
+        ),
+        (
+            "strategies:\n  - {strategy: wbc_qp}\nbisection:\n  tolerence: 0.1\n",
+            ":4: bisection.tolerence: unknown key; allowed keys: tolerance, upper, max_runs",
+            "",
+        ),
+        (
+            "strategies:\n  - {strategy: wbc_qp}\naxes:\n  friction: [0.5, -1]\n",
+            ":4: axes.friction[1]:",
+            "expected a number > 0, got -1",
+        ),
+        (
+            "strategies:\n  - {strategy: wbc_qp}\naxes:\n  delay: [2]\n",
+            ":4: axes.delay[0]:",
+            "2 is not a valid delay",
+        ),
+    ],
+)
+def test_bad_campaign_is_one_located_line_exit_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], text: str, where: str, message: str
+) -> None:
+    path = _write(tmp_path, text)
+    assert main(["compare", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert err.startswith(f"wbc: error: {path}{where}")
+    assert message in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_non_empty_foreign_folder_is_refused_own_folder_resumes(tmp_path: Path) -> None:
+    campaign = load_campaign(DEFAULT)
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("someone else's")
+    with pytest.raises(ConfigError, match="not empty and not the results of campaign"):
+        output_folder(campaign, str(foreign))
+    own = tmp_path / "own"
+    own.mkdir()
+    (own / MARKER_FILE).write_text('{"campaign": "default"}')
+    assert output_folder(campaign, str(own)) == own
+    assert output_folder(campaign, str(tmp_path / "new")) == tmp_path / "new"
+
+
+def test_changed_configuration_gets_new_keys_and_no_old_result(tmp_path: Path) -> None:
+    campaign = load_campaign(DEFAULT)
+    entry, nominal = campaign.strategies[2], campaign.condition
+    spec = build_spec(campaign, entry, nominal, 3, 40.0)
+    store = ResultStore(tmp_path)
+    store.add(spec, {"stood": True})
+    assert ResultStore(tmp_path).get(spec) == {"stood": True}  # read back from the file
+    changed = [
+        build_spec(campaign, entry, nominal, 3, 40.0 * 1.0001),
+        build_spec(campaign, entry, nominal, 4, 40.0),
+        build_spec(campaign.model_copy(update={"recovery": 2.5}), entry, nominal, 3, 40.0),
+        build_spec(campaign, entry, nominal.model_copy(update={"friction": 0.3}), 3, 40.0),
+        build_spec(campaign, campaign.strategies[1], nominal, 3, 40.0),
+        build_spec(campaign, entry.model_copy(update={"solver": "daqp"}), nominal, 3, 40.0),
+    ]
+    assert len({spec.key, *(c.key for c in changed)}) == 1 + len(changed)
+    assert all(ResultStore(tmp_path).get(c) is None for c in changed)
+    assert build_spec(campaign, entry, nominal, 3, 40.0).key == spec.key  # reproducible

@@ -14,7 +14,7 @@ def _search(threshold: float, upper: float, tolerance: float = 0.05) -> Chain:
     return chain
 
 
-@pytest.mark.parametrize("threshold", [3.0, 37.0, 61.0, 99.0])
+@pytest.mark.parametrize("threshold", [8.0, 37.0, 61.0, 99.0])
 def test_brackets_the_threshold_to_the_tolerance(threshold: float) -> None:
     chain = _search(threshold, upper=100.0)
     assert chain.lo <= threshold < chain.hi
@@ -29,9 +29,11 @@ def test_upper_end_that_survives_doubles_the_bracket() -> None:
     assert (100.0, True) in chain.probes and (200.0, True) in chain.probes
 
 
-def test_nothing_survives_gives_zero_and_stops() -> None:
-    chain = _search(0.0, upper=100.0)
-    assert chain.result == 0.0 and len(chain.probes) < 30
+def test_nothing_measurable_survives_gives_a_bracket_below_the_floor() -> None:
+    for threshold in (0.0, 3.0):
+        chain = _search(threshold, upper=100.0)
+        assert chain.lo <= threshold < chain.hi <= 0.05 * 100.0
+        assert len(chain.probes) < 10
 
 
 def test_max_runs_bounds_a_chain() -> None:

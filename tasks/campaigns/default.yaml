@@ -9,8 +9,11 @@ robot: exo12
 presets: ..                   # tasks/, from this file's folder
 strategies:
   - {strategy: alpha_split}
-  - {strategy: wrench_qp}     # the preset's solver (proxqp)
-  - {strategy: wbc_qp}        # the preset's solver (proxqp)
+  # The QP strategies with DAQP, not their presets' ProxQP: on a robot that is falling, ProxQP
+  # calls took up to 1.5 s each even with max_iter (one run of 0.5 s took 112 s); DAQP (an
+  # active-set solver for small dense QPs) stays below 35 ms and is deterministic.
+  - {strategy: wrench_qp, solver: daqp}
+  - {strategy: wbc_qp, solver: daqp}
 directions: 16                # θ_k = 2πk/16; 0 forward (+x), 90° left (+y)
 push:
   body: phantom
@@ -25,5 +28,5 @@ outcome:
   max_iter: 1000              # every QP solver call bounded (deterministic, unlike a time limit)
 bisection:
   tolerance: 0.05             # final bracket hi - lo <= 5 % of hi
-  upper: 1.0                  # first bracket [0, LIP limit]
+  upper: 0.6                  # first bracket [0, 0.6 x LIP limit] (doubled if it stands)
   max_runs: 12

@@ -45,8 +45,13 @@ def process_pool(workers: int | None = None) -> Iterator[Executor]:
     """A process pool of ``workers`` processes (default: every core), started with ``spawn``
     (no MuJoCo state forked)."""
     count = workers or os.cpu_count() or 1
-    with ProcessPoolExecutor(count, mp_context=multiprocessing.get_context("spawn")) as pool:
+    pool = ProcessPoolExecutor(count, mp_context=multiprocessing.get_context("spawn"))
+    try:
         yield pool
+    except BaseException:  # interrupted: drop the queued runs (the store keeps the finished)
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
 
 
 @contextmanager

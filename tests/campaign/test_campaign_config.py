@@ -29,7 +29,9 @@ def test_default_campaign_compares_the_three_strategies_on_exo12() -> None:
     assert campaign.robot == "exo12" and campaign.directions == 16
     assert campaign.bisection.tolerance == 0.05
     for entry in campaign.strategies:
-        assert campaign.preset_path(entry).resolve() == ROOT / "tasks" / f"exo12_{entry.strategy}.yaml"
+        assert (
+            campaign.preset_path(entry).resolve() == ROOT / "tasks" / f"exo12_{entry.strategy}.yaml"
+        )
     assert len(campaign.conditions()) == 1
 
 

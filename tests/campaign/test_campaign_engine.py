@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import math
@@ -75,10 +76,8 @@ def _stored_keys(folder: Path) -> list[str]:
         return []
     keys = []
     for line in path.read_text().splitlines():
-        try:
+        with contextlib.suppress(json.JSONDecodeError):  # a line cut short by the kill
             keys.append(json.loads(line)["key"])
-        except json.JSONDecodeError:
-            pass
     return keys
 
 
@@ -123,7 +122,9 @@ def test_killed_campaign_resumes_without_rerun_and_dask_matches(tmp_path: Path) 
     assert _rows(folder / "table.csv", TIMING_COLUMNS) == _rows(
         tmp_path / "dask" / "table.csv", TIMING_COLUMNS
     )
-    assert _rows(folder / "runs.csv", RUN_TIMING) == _rows(tmp_path / "dask" / "runs.csv", RUN_TIMING)
+    assert _rows(folder / "runs.csv", RUN_TIMING) == _rows(
+        tmp_path / "dask" / "runs.csv", RUN_TIMING
+    )
     # The search did find something between a stand and a fall in each direction.
     for row in summary_rows(fresh):
         assert row["J_min"] > 0.0 and math.isfinite(row["region_fraction"])

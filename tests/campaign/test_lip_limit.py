@@ -14,11 +14,13 @@ dynamics and Minkowski sums of the support polygons. Here instead:
 
 from __future__ import annotations
 
+import itertools
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import get_robot
 from scipy.integrate import solve_ivp
 from scipy.optimize import linprog
 
@@ -26,8 +28,6 @@ from wbc.balance.polygon import ConvexPolygon
 from wbc.campaign.lip_limit import LipProblem, capture_impulse, capture_region, lip_problem
 from wbc.config.scenario import load_scenario
 from wbc.model.robot import load_robot
-
-from conftest import get_robot
 
 TASKS = Path(__file__).resolve().parents[2] / "tasks"
 DIRECTIONS = [0.0, math.pi / 4, math.pi / 2, 5 * math.pi / 4, 1.75 * math.pi]
@@ -46,7 +46,7 @@ def _integrate(problem: LipProblem, x0, segments, t_end, force):
     marks = sorted({0.0, T, t_end, *(t for t, _ in segments)})
     marks = [t for t in marks if t <= t_end]
     y = np.array([*x0, 0.0, 0.0])
-    for a, b in zip(marks[:-1], marks[1:], strict=True):
+    for a, b in itertools.pairwise(marks):
         p = next(pp for t, pp in reversed(segments) if t <= a + 1e-12)
         f = force if a < T - 1e-12 else np.zeros(2)
 
@@ -72,8 +72,10 @@ def _coefficients(problem: LipProblem, t_lift: float | None, t_end: float):
     integrated responses to unit inputs (1-D: the LIP's axes are decoupled)."""
     e = np.array([1.0, 0.0])
     zero = np.zeros(2)
-    seg = (lambda p1, p2: [(0.0, p1)]) if t_lift is None else (
-        lambda p1, p2: [(0.0, p1), (t_lift, p2)]
+    seg = (
+        (lambda p1, p2: [(0.0, p1)])
+        if t_lift is None
+        else (lambda p1, p2: [(0.0, p1), (t_lift, p2)])
     )
     a = _integrate(problem, e, seg(zero, zero), t_end, zero)[0]
     b1 = _integrate(problem, zero, seg(e, zero), t_end, zero)[0]
@@ -115,8 +117,13 @@ def _feasible(problem: LipProblem, case, impulse: float, u: np.ndarray, coef):
         row[start:] = 1.0
         A_ub, b_ub = row[None, :], np.array([1.0])
     res = linprog(
-        np.zeros(n), A_ub=A_ub, b_ub=b_ub, A_eq=np.vstack(A_eq), b_eq=np.concatenate(b_eq),
-        bounds=(0, None), method="highs",
+        np.zeros(n),
+        A_ub=A_ub,
+        b_ub=b_ub,
+        A_eq=np.vstack(A_eq),
+        b_eq=np.concatenate(b_eq),
+        bounds=(0, None),
+        method="highs",
     )
     if res.status != 0:
         return None
@@ -136,7 +143,11 @@ def _cases(problem: LipProblem):
     for k in (0, 1):
         for extra in problem.lift_grid:
             t_lift = earliest + extra
-            yield k, t_lift, max(t_lift + problem.swing_duration, problem.t_s, problem.push_duration)
+            yield (
+                k,
+                t_lift,
+                max(t_lift + problem.swing_duration, problem.t_s, problem.push_duration),
+            )
 
 
 @pytest.fixture(scope="module")

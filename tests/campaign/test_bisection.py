@@ -41,3 +41,14 @@ def test_max_runs_bounds_a_chain() -> None:
     while (impulse := chain.next_impulse()) is not None:
         chain.record(impulse, True)
     assert len(chain.probes) == 4
+
+
+def test_probes_recorded_at_their_rounded_value_end_the_chain() -> None:
+    """The engine records each probe at the impulse of its run (rounded to 1e-6 N s): the
+    upper end must then count as checked, not be proposed again."""
+    chain = Chain(100.0 / 3.0, 0.05, max_runs=30)
+    while (impulse := chain.next_impulse()) is not None:
+        assert impulse == round(impulse, 6)
+        assert impulse not in [j for j, _ in chain.probes]  # never the same run twice
+        chain.record(round(impulse, 6), impulse <= 40.0)
+    assert chain.lo <= 40.0 < chain.hi and chain.hi - chain.lo <= 0.05 * chain.hi

@@ -24,6 +24,8 @@ class Chain:
         upper: first upper end J_0 [N s] (> 0).
         tolerance: relative bracket width at the end.
         max_runs: most probes.
+        digits: impulses are rounded to this many decimals [N s], so that a probe recorded at
+            its rounded value is the one proposed (the upper end is then seen as checked).
         lo, hi: the bracket [N s]; ``hi_checked``: ``hi`` is known to fall.
         probes: (impulse, stood) of every probe, in order.
     """
@@ -31,6 +33,7 @@ class Chain:
     upper: float
     tolerance: float
     max_runs: int
+    digits: int = 6
     lo: float = 0.0
     hi: float = 0.0
     hi_checked: bool = False
@@ -39,7 +42,7 @@ class Chain:
     def __post_init__(self) -> None:
         if self.upper <= 0.0:
             raise ValueError(f"upper end must be > 0, got {self.upper}")
-        self.hi = self.upper
+        self.hi = round(self.upper, self.digits)
 
     @property
     def narrow(self) -> bool:
@@ -57,12 +60,13 @@ class Chain:
         return self.narrow and self.hi_checked
 
     def next_impulse(self) -> float | None:
-        """The next impulse to run [N s], or None when done."""
+        """The next impulse to run [N s] (rounded to ``digits``, as the run's key is), or None
+        when done."""
         if self.done:
             return None
         if self.narrow:  # every probe survived: check the upper end itself
-            return self.hi
-        return 0.5 * (self.lo + self.hi)
+            return round(self.hi, self.digits)
+        return round(0.5 * (self.lo + self.hi), self.digits)
 
     def record(self, impulse: float, stood: bool) -> None:
         """The outcome of the probe at ``impulse``."""

@@ -28,7 +28,7 @@ SPEC_VERSION = 1
 """Bumped when the meaning of a run's result changes (metrics, criteria), so that old results
 are not reused."""
 
-_IMPULSE_DIGITS = 6  # impulses rounded to 1e-6 N s in the key and the run
+_IMPULSE_DIGITS = 6  # impulses rounded to 1e-6 N s in the key and the run (as Chain.digits)
 
 
 def direction_angle(k: int, n: int) -> float:

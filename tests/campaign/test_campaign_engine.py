@@ -22,8 +22,6 @@ import sys
 import time
 from pathlib import Path
 
-import pytest
-
 from wbc.campaign.compare import TIMING_COLUMNS, run_campaign, summary_rows
 from wbc.campaign.engine import dask_executor, process_pool
 from wbc.campaign.lip_limit import capture_impulse, lip_problem
@@ -50,19 +48,26 @@ bisection: {{tolerance: 0.25, upper: 0.6, max_runs: 6}}
 RUN_TIMING = ("tick_median_us", "tick_max_us", "wall")
 
 
-@pytest.mark.parametrize("direction", [0, 4])
-def test_tiny_push_stands_and_far_beyond_the_lip_limit_falls(direction: int) -> None:
+def test_tiny_push_stands_and_far_beyond_the_lip_limit_falls() -> None:
+    """Forward and to the left, every strategy: 2 N s stands, 3 × J_LIP falls (12 runs on a
+    process pool, through the campaign's own run function)."""
     campaign = load_campaign(DEFAULT)
     robot = load_robot(campaign.robot)
-    theta = direction_angle(direction, campaign.directions)
-    for entry in campaign.strategies:
-        scenario = load_scenario(campaign.preset_path(entry))
-        limit = capture_impulse(lip_problem(robot, scenario, campaign.push.duration), theta)
-        tiny = execute(build_spec(campaign, entry, campaign.condition, direction, 2.0))
-        far = execute(build_spec(campaign, entry, campaign.condition, direction, 3.0 * limit))
-        assert tiny["stood"], (entry.label, tiny["reason"])
-        assert not far["stood"], (entry.label, far["reason"])
-        assert tiny["reason"] == "at rest"
+    specs, cases = [], []
+    for direction in (0, 4):
+        theta = direction_angle(direction, campaign.directions)
+        for entry in campaign.strategies:
+            scenario = load_scenario(campaign.preset_path(entry))
+            limit = capture_impulse(lip_problem(robot, scenario, campaign.push.duration), theta)
+            for impulse, expected in ((2.0, True), (3.0 * limit, False)):
+                specs.append(build_spec(campaign, entry, campaign.condition, direction, impulse))
+                cases.append((entry.label, direction, impulse, expected))
+    with process_pool(2) as pool:
+        results = list(pool.map(execute, specs))
+    for (label, direction, impulse, expected), result in zip(cases, results, strict=True):
+        assert result["stood"] == expected, (label, direction, impulse, result["reason"])
+        if expected:
+            assert result["reason"] == "at rest"
 
 
 def _rows(path: Path, skip: tuple[str, ...]) -> list[dict[str, str]]:

@@ -36,7 +36,7 @@ _TABLE_HEADER = (
     ("cop_margin_min", "COP margin min [mm]", "mm"),
     ("tau_peak", "τ peak [N m]", "{:.0f}"),
     ("tau_rms", "τ RMS [N m]", "{:.1f}"),
-    ("friction_usage", "|f_t|/(μ f_n) max", "{:.2f}"),
+    ("friction_usage", "f_t/(μ f_n) max", "{:.2f}"),
     ("steps_max", "steps max", "{:.0f}"),
     ("tick_median_us", "tick median [µs]", "{:.0f}"),
 )

@@ -25,7 +25,11 @@ def _write(tmp_path: Path, text: str) -> Path:
 
 def test_default_campaign_compares_the_three_strategies_on_exo12() -> None:
     campaign = load_campaign(DEFAULT)
-    assert [e.label for e in campaign.strategies] == ["alpha_split", "wrench_qp", "wbc_qp"]
+    assert [e.label for e in campaign.strategies] == [
+        "alpha_split",
+        "wrench_qp/daqp",
+        "wbc_qp/daqp",
+    ]
     assert campaign.robot == "exo12" and campaign.directions == 16
     assert campaign.bisection.tolerance == 0.05
     for entry in campaign.strategies:
@@ -104,7 +108,7 @@ def test_changed_configuration_gets_new_keys_and_no_old_result(tmp_path: Path) -
         build_spec(campaign.model_copy(update={"recovery": 2.5}), entry, nominal, 3, 40.0),
         build_spec(campaign, entry, nominal.model_copy(update={"friction": 0.3}), 3, 40.0),
         build_spec(campaign, campaign.strategies[1], nominal, 3, 40.0),
-        build_spec(campaign, entry.model_copy(update={"solver": "daqp"}), nominal, 3, 40.0),
+        build_spec(campaign, entry.model_copy(update={"solver": "proxqp"}), nominal, 3, 40.0),
     ]
     assert len({spec.key, *(c.key for c in changed)}) == 1 + len(changed)
     assert all(ResultStore(tmp_path).get(c) is None for c in changed)

@@ -26,6 +26,7 @@ from wbc.campaign.bisection import Chain
 from wbc.campaign.run import execute
 from wbc.campaign.spec import RunSpec
 from wbc.campaign.store import ResultStore
+from wbc.exceptions import WbcError
 
 __all__ = [
     "ChainKey",
@@ -60,14 +61,12 @@ def dask_executor(address: str | None = None, workers: int | None = None) -> Ite
     ``workers`` single-threaded worker processes (default: every core).
 
     Raises:
-        ImportError: Dask distributed is not installed (``pip install wbc[campaign]``).
+        WbcError: Dask distributed is not installed (``pip install 'wbc[campaign]'``).
     """
     try:
         from distributed import Client, LocalCluster
     except ImportError as error:  # pragma: no cover - depends on the installation
-        raise ImportError(
-            "Dask distributed is not installed: pip install 'wbc[campaign]'"
-        ) from error
+        raise WbcError("Dask distributed is not installed: pip install 'wbc[campaign]'") from error
     if address is not None:
         with Client(address) as client:
             yield client.get_executor(pure=False)

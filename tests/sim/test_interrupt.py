@@ -68,7 +68,7 @@ def test_ctrl_c_while_settling(tmp_path: Path) -> None:
         """\
         robot: exo12
         duration: 1.0
-        stance: {width: 0.22, settle_time: 1000.0}
+        stance: {width: 0.22, settle_time: 900.0}
         """,
     )
     time.sleep(2.0)  # loading (about a second), then settling for a long time
@@ -81,22 +81,45 @@ def test_ctrl_c_while_settling(tmp_path: Path) -> None:
 
 
 def test_ctrl_c_inside_a_long_physics_tick_is_answered_between_chunks(tmp_path: Path) -> None:
-    """One settling tick of 400 000 physics steps (about 10 s of MuJoCo) is run in chunks:
-    Ctrl-C is answered within a chunk, by the run itself (not by killing it)."""
-    proc, _ = _start(
-        tmp_path,
+    """A tick of 400 000 physics steps (about 10 s of MuJoCo) is run in chunks: Ctrl-C is
+    answered within a chunk. (Scenario files refuse more than 100 substeps, so the plant is
+    made through the API.)"""
+    script = textwrap.dedent(
         """\
-        robot: exo12
-        duration: 0.01
-        control: {period: 0.001, substeps: 400000}
-        stance: {width: 0.22, settle_time: 0.01}
-        """,
+        import sys
+        import numpy as np
+        from wbc.model.robot import load_robot
+        from wbc.plant.mujoco_plant import MujocoPlant
+        plant = MujocoPlant(load_robot("exo12"), period=0.001, substeps=400000)
+        print("ready", flush=True)
+        try:
+            plant.step(np.zeros(12))
+        except KeyboardInterrupt:
+            print("interrupted", flush=True)
+            sys.exit(130)
+        print("finished", flush=True)
+        """
     )
-    time.sleep(2.5)
-    line, elapsed = _interrupt(proc)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", script],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=ENV,
+        cwd=tmp_path,
+    )
+    assert proc.stdout is not None
+    assert proc.stdout.readline().strip() == "ready"
+    time.sleep(1.0)  # inside the tick's physics
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    try:
+        out, err = proc.communicate(timeout=30)
+    finally:
+        proc.kill()
+    elapsed = time.monotonic() - t0
+    assert proc.returncode == 130 and out.strip() == "interrupted", err
     assert elapsed < BOUND, elapsed
-    assert line.startswith("wbc: interrupted while loading the robot or settling"), line
-    assert "killed" not in line
 
 
 def test_ctrl_c_during_the_run_keeps_the_rows_it_says(tmp_path: Path) -> None:
@@ -104,7 +127,7 @@ def test_ctrl_c_during_the_run_keeps_the_rows_it_says(tmp_path: Path) -> None:
         tmp_path,
         """\
         robot: exo12
-        duration: 1000.0
+        duration: 900.0
         stance: {width: 0.22, settle_time: 0.05}
         controller: {type: balance, strategy: wbc_qp}
         """,
@@ -118,7 +141,7 @@ def test_ctrl_c_during_the_run_keeps_the_rows_it_says(tmp_path: Path) -> None:
     line, elapsed = _interrupt(proc)
     assert elapsed < BOUND, elapsed
     match = re.fullmatch(
-        rf"wbc: interrupted at t = [0-9.]+ s, in tick (\d+) of 1000000: {re.escape(str(log))} "
+        rf"wbc: interrupted at t = [0-9.]+ s, in tick (\d+) of 900000: {re.escape(str(log))} "
         r"keeps the (\d+) rows recorded \(up to t = ([0-9.]+) s\); the log is flushed row by "
         r"row",
         line,

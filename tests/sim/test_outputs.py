@@ -80,10 +80,10 @@ def test_second_run_into_the_same_out_is_refused_and_the_first_run_is_intact(
     assert main(["run", str(path), "--out", str(out)]) == 0
     capsys.readouterr()
     first = _snapshot(out)
-    assert {"log.csv", "support_polygons.jsonl", MANIFEST} <= set(first)
+    assert {"log.csv", "support_polygons.jsonl", "report.html", MANIFEST} <= set(first)
     assert main(["run", str(path), "--out", str(out)]) == 2
     err = _one_line_error(capsys)
-    assert f"--out {out}: the folder holds 3 file(s)" in err and "--overwrite" in err
+    assert f"--out {out}: the folder holds {len(first)} file(s)" in err and "--overwrite" in err
     assert _snapshot(out) == first
 
 
@@ -128,9 +128,15 @@ def test_overwrite_replaces_only_the_listed_files_and_removes_stale_ones(
     assert after["log.csv"][0] != old_log  # the new run's log (joint PD: no icp column)
     assert b"icp_x" not in after["log.csv"][0]
     manifest = json.loads((out / MANIFEST).read_text())
-    assert manifest["files"] == ["log.csv", "support_polygons.jsonl"]
+    assert manifest["files"] == ["log.csv", "support_polygons.jsonl", "report.html"]
     assert manifest["status"] == "finished"
-    assert set(after) == {"log.csv", "support_polygons.jsonl", MANIFEST, "my_notes.txt"}
+    assert set(after) == {
+        "log.csv",
+        "support_polygons.jsonl",
+        "report.html",
+        MANIFEST,
+        "my_notes.txt",
+    }
 
 
 def test_overwrite_refuses_a_file_the_manifest_does_not_list(

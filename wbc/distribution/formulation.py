@@ -68,6 +68,7 @@ from wbc.constraints.contact_wrench_cone import ContactWrenchCone, ground_frame_
 from wbc.constraints.dynamics import DynamicsConstraint
 from wbc.constraints.joint_acceleration_limits import JointAccelerationLimits
 from wbc.constraints.torque_limits import TorqueLimits
+from wbc.distribution.diagnosis import violated_records
 from wbc.exceptions import InfeasibleProblem, WbcError
 from wbc.model.robot_model import RobotModel
 from wbc.qp.backends import QpBackend, make_backend
@@ -98,6 +99,11 @@ STRICT_SETTINGS: dict[str, dict[str, float | int]] = {
 }
 
 _PRIORITIES = ("weighted", "strict")
+#: Variable block → the YAML key of its bounds (a failed solve names the violated ones).
+_BOUND_KEYS = {
+    "tau": "controller.constraints.torque_limits",
+    "dv": "controller.constraints.joint_acceleration_limits",
+}
 
 #: The QP's forms: ``full`` over (v̇, τ, w), ``reduced`` over (v̇, w) with τ eliminated.
 FORMS = ("full", "reduced")
@@ -626,9 +632,16 @@ class InverseDynamicsFormulation:
                 solution = replace(solution, x=x_full)
             self.last_solution = solution
             if not solution.found:
+                where = (
+                    violated_records(
+                        assembler, self.layout, solution.x, self.sole_frames, _BOUND_KEYS
+                    )
+                    if elimination is None
+                    else "the reduced formulation's rows are not diagnosed"
+                )
                 raise InfeasibleProblem(
                     f"QP ({problem.n} variables, {problem.n_eq} equality, {problem.n_ineq} "
-                    f"inequality rows) not solved by {self.solver}: {solution.status}"
+                    f"inequality rows) not solved by {self.solver}: {solution.status}; {where}"
                 )
         x = solution.x
         self._x[:] = x

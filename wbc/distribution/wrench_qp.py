@@ -58,6 +58,7 @@ from wbc.config.cone import ConeParams
 from wbc.config.tasks import SwingFootTaskParams, WrenchQpTasks
 from wbc.constraints.contact_wrench_cone import make_cones, update_cones
 from wbc.distribution.contact_dynamics import ContactTorqueMap
+from wbc.distribution.diagnosis import violated_records
 from wbc.distribution.foot_motion import STANCE_HOLD_GAINS, desired_foot_accelerations
 from wbc.distribution.strategy import StrategyResult
 from wbc.exceptions import InfeasibleProblem
@@ -223,9 +224,11 @@ class WrenchQp:
         t3 = time.perf_counter()
         self.last_solution = solution
         if not solution.found:
+            feet = [self.model.model.frames[f].name for f in self.model.sole_frame_ids]
+            where = violated_records(self.assembler, self.layout, solution.x, feet, {})
             raise InfeasibleProblem(
                 f"QP ({problem.n} variables, {problem.n_eq} equality, {problem.n_ineq} "
-                f"inequality rows) not solved by {self.solver}: {solution.status}"
+                f"inequality rows) not solved by {self.solver}: {solution.status}; {where}"
             )
         self._x[:] = solution.x
         wrenches = solution.x.reshape(-1, 6).copy()

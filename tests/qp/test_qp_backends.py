@@ -373,3 +373,19 @@ def test_alias_and_fallback_names() -> None:
     assert fallback.solver == "quadprog"
     assert fallback.honours == frozenset()  # quadprog has no limit; it terminates
     assert fallback.solve(p).found
+
+
+@pytest.mark.skipif("proxqp" not in SOLVERS, reason="ProxQP not installed")
+def test_proxqp_workspace_calls_are_bounded_without_a_configured_limit() -> None:
+    """An infeasible problem (x0 >= 1 and x0 <= -1) that the tight infeasibility thresholds do
+    not detect ends at the per-tick iteration cap, not after ProxQP's own 10 000 x 1 500."""
+    from wbc.qp.backends import PER_TICK_PROXQP_LIMITS
+
+    p = QpProblem.zeros(3, 0, 2)
+    p.H[:] = np.eye(3)
+    p.C[0, 0] = p.C[1, 0] = 1.0
+    p.l[:] = [1.0, -np.inf]
+    p.u[:] = [np.inf, -1.0]
+    solution = make_backend("proxqp", p).solve(p)
+    assert not solution.found
+    assert 0 < solution.iterations <= PER_TICK_PROXQP_LIMITS["max_iter"]

@@ -382,6 +382,15 @@ def _check_setting_names(solver: str, names: Mapping[str, Any], valid: set[str])
         )
 
 
+#: Iteration caps of the per-tick ProxQP workspace (unless the caller sets them): with ProxQP's
+#: own (10 000 outer × 1 500 inner) and the tight infeasibility thresholds of
+#: :data:`~wbc.qp.proxqp_backend.PROXQP_SETTINGS`, one call on the QP of a robot pushed far past
+#: its capture limit ran for minutes (issue 10's fault campaign). The controller's accepted
+#: solves take a few dozen outer iterations (a cap of 50 kept every tick of the exo12 wbc_qp
+#: preset), so these bound a call without changing an accepted one.
+PER_TICK_PROXQP_LIMITS: dict[str, int] = {"max_iter": 1000, "max_iter_in": 150}
+
+
 class ProxqpBackend(QpBackend):
     """ProxQP's dense workspace, ``init`` once, ``update`` + ``solve`` per tick (module docstring).
 
@@ -403,7 +412,7 @@ class ProxqpBackend(QpBackend):
     ) -> None:
         super().__init__(problem, **common)
         self._qp = proxsuite.proxqp.dense.QP(self.n, self.n_eq, self.n_ineq, True)
-        merged = {**PROXQP_SETTINGS, **(settings or {})}
+        merged = {**PROXQP_SETTINGS, **PER_TICK_PROXQP_LIMITS, **(settings or {})}
         if self.max_iter is not None:
             merged["max_iter"] = self.max_iter
         valid = {k for k in dir(self._qp.settings) if not k.startswith("_")} - {"initial_guess"}

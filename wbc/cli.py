@@ -130,10 +130,10 @@ def _run(args: argparse.Namespace, scenario: Scenario, folder: OutputFolder) -> 
     bar), print the summary, draw Fig. 7 for a balance-controller run, write the report."""
     from wbc.report.fig7 import FIG7_FILES, plot_fig7
     from wbc.report.html_report import REPORT_FILE
-    from wbc.sim.runner import RunInterrupted, prepare_run, run_prepared
+    from wbc.sim.runner import SETTLE_FILE, RunInterrupted, prepare_run, run_prepared
 
     try:
-        prepared = prepare_run(scenario)
+        prepared = prepare_run(scenario, settle_log=lambda: folder.new_path(SETTLE_FILE))
     except KeyboardInterrupt:
         raise RunInterrupted.before_start(folder) from None
     except BaseException:

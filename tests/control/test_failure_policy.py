@@ -199,6 +199,22 @@ def test_stop_while_settling_says_so() -> None:
     assert info.value.counts["safe"] == 5 and info.value.counts["stop"] == 1
 
 
+def test_stop_while_settling_keeps_the_settling_log(tmp_path: Path) -> None:
+    """Settling is logged too: the five safe-mode ticks before the stop are in settle.csv, and
+    the message says so (the stopping tick applied nothing, so it has no row)."""
+    out = tmp_path / "out"
+    with pytest.raises(ControllerStopped) as info:
+        run_scenario(scenario(constraints=INFEASIBLE, failure="{safe_mode_ticks: 5}"), out)
+    settle = out / "settle.csv"
+    rows = pd.read_csv(settle)
+    assert list(rows["fallback"]) == ["safe"] * 5
+    assert rows["t"].to_numpy() == pytest.approx(0.001 * np.arange(1, 6))
+    # the stance is placed just above the ground: the soles carry load from the second tick on
+    assert np.all(rows["fz_left"].iloc[1:] > 0.0) and np.all(rows["fz_right"].iloc[1:] > 0.0)
+    assert f"{settle} keeps the 5 settling rows recorded" in str(info.value)
+    assert not (out / "log.csv").exists()  # the run itself never started
+
+
 def test_no_hold_and_no_safe_mode_stops_at_the_first_failure() -> None:
     prepared = prepare_run(scenario(duration=0.05))
     controller = controller_of(prepared)

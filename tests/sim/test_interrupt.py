@@ -74,10 +74,20 @@ def test_ctrl_c_while_settling(tmp_path: Path) -> None:
     time.sleep(2.0)  # loading (about a second), then settling for a long time
     line, elapsed = _interrupt(proc)
     assert elapsed < BOUND, elapsed
-    assert line.startswith("wbc: interrupted while loading the robot or settling"), line
-    assert "no tick was recorded" in line
-    assert f"the output folder {out} it had created was removed" in line
-    assert not out.exists()
+    settle = out / "settle.csv"
+    match = re.fullmatch(
+        r"wbc: interrupted while settling \(before the run's t = 0\): no tick of the run was "
+        rf"recorded; {re.escape(str(settle))} keeps the (\d+) settling rows recorded",
+        line,
+    )
+    assert match is not None, line
+    rows = settle.read_text().splitlines()
+    assert rows[0].startswith("t,base_x,base_y,base_z,fz_left,fz_right")
+    # The message counted the rows on disk (a row written after the count is possible only
+    # until the child stops; it is not).
+    assert int(match.group(1)) == len(rows) - 1 > 10
+    assert json.loads((out / MANIFEST).read_text())["status"] in ("interrupted", "killed")
+    assert not (out / "log.csv").exists()
 
 
 def test_ctrl_c_inside_a_long_physics_tick_is_answered_between_chunks(tmp_path: Path) -> None:

@@ -128,9 +128,10 @@ def test_overwrite_replaces_only_the_listed_files_and_removes_stale_ones(
     assert after["log.csv"][0] != old_log  # the new run's log (joint PD: no icp column)
     assert b"icp_x" not in after["log.csv"][0]
     manifest = json.loads((out / MANIFEST).read_text())
-    assert manifest["files"] == ["log.csv", "support_polygons.jsonl", "report.html"]
+    assert manifest["files"] == ["settle.csv", "log.csv", "support_polygons.jsonl", "report.html"]
     assert manifest["status"] == "finished"
     assert set(after) == {
+        "settle.csv",
         "log.csv",
         "support_polygons.jsonl",
         "report.html",

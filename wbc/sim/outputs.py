@@ -221,6 +221,9 @@ class OutputFolder:
             meta: JSON-serialisable facts stored in the manifest (scenario, robot, ...).
         """
         if self._begun:
+            if meta:  # begun by an earlier file (the settling's log): add the run's facts
+                self._meta.update(meta)
+                self._write_manifest(self._status)
             return
         for name in self.stale:
             target = self.path / name

@@ -14,7 +14,7 @@ from __future__ import annotations
 import gc
 import json
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -34,6 +34,8 @@ from wbc.sim.recorder import Recorder
 
 __all__ = [
     "RUN_FILES",
+    "SETTLE_COLUMNS",
+    "SETTLE_FILE",
     "PreparedRun",
     "RunInterrupted",
     "RunSummary",
@@ -142,7 +144,12 @@ class RunSummary:
 
 
 #: Every file the runner itself writes into its output folder.
-RUN_FILES: tuple[str, ...] = (LOG_FILE, POLYGON_FILE)
+#: The settling's log: one row per settling tick (the run's t = 0 comes after it), flushed row by
+#: row, so that a controller stop or Ctrl-C while settling keeps what happened.
+SETTLE_FILE = "settle.csv"
+RUN_FILES: tuple[str, ...] = (LOG_FILE, POLYGON_FILE, SETTLE_FILE)
+#: Columns of ``settle.csv`` before the controller's own (``extra_columns``).
+SETTLE_COLUMNS = ("t", "base_x", "base_y", "base_z", "fz_left", "fz_right")
 
 
 def default_out_dir(scenario: Scenario, root: Path = Path("runs")) -> OutputFolder:
@@ -211,10 +218,16 @@ class PreparedRun:
 
 
 def prepare_run(
-    scenario: Scenario, controller_config: ControllerConfig | None = None
+    scenario: Scenario,
+    controller_config: ControllerConfig | None = None,
+    *,
+    settle_log: Callable[[], Path] | None = None,
 ) -> PreparedRun:
     """Build and settle everything ``scenario`` needs; ``controller_config`` replaces its
-    ``controller`` section (another solver or priority, for a benchmark).
+    ``controller`` section (another solver or priority, for a benchmark); ``settle_log`` gives
+    the path of a CSV (:data:`SETTLE_COLUMNS` + the controller's columns) of every settling
+    tick, written and flushed as the settling goes. It is called only once everything is
+    built and checked, so that a configuration error leaves no file behind.
 
     Raises:
         ConfigError: a push body or a task-stack frame the robot does not have (at its YAML line).
@@ -229,13 +242,28 @@ def prepare_run(
     model = RobotModel(robot)
     config = controller_config if controller_config is not None else scenario.controller
     controller = make_controller(config, model, stance.q[model.actuated_v + 1])
+    recorder = None
+    if settle_log is not None:
+        recorder = Recorder(settle_log(), SETTLE_COLUMNS + controller.extra_columns)
+
+        def record(state: PlantState) -> None:
+            forces = state.contacts.normal_force
+            recorder.append((state.t, *state.q[:3], *forces, *controller.extra_row()))
+
+        plant.observers.append(record)
     try:
         state = plant.reset(
             stance.q, settle_time=scenario.stance.settle_time, hold=controller.compute
         )
     except ControllerStopped as stop:
         reason = f"while settling (the run's t = 0 is after it): {stop.reason}"
+        if recorder is not None:
+            reason += f"; {recorder.path} keeps the {recorder.rows} settling rows recorded"
         raise stop.with_reason(reason) from stop
+    finally:
+        if recorder is not None:
+            plant.observers.remove(record)
+            recorder.close()
     if isinstance(controller, BalanceRun):
         controller.controller.reset()  # the run starts with no plan and double support
     return PreparedRun(robot, plant, model, controller, state)
@@ -287,7 +315,7 @@ def run_scenario(scenario: Scenario, out_dir: Path | OutputFolder | None = None)
     """
     folder = _output_folder(out_dir, scenario)
     try:
-        prepared = prepare_run(scenario)
+        prepared = prepare_run(scenario, settle_log=lambda: folder.new_path(SETTLE_FILE))
     except KeyboardInterrupt:
         raise RunInterrupted.before_start(folder) from None
     except BaseException:
@@ -317,7 +345,19 @@ class RunInterrupted(KeyboardInterrupt):
 
     @classmethod
     def before_start(cls, folder: OutputFolder) -> RunInterrupted:
-        """Interrupted while loading or settling: nothing recorded; the folder's fate said."""
+        """Interrupted while loading or settling: no tick of the run recorded; what the
+        settling's log keeps, or the folder's fate, said."""
+        settle = folder.path / SETTLE_FILE
+        if SETTLE_FILE in folder.created and settle.exists():
+            folder.finish("interrupted")
+            rows = max(0, settle.read_bytes().count(b"\n") - 1)
+            return cls(
+                "interrupted while settling (before the run's t = 0): no tick of the run was "
+                f"recorded; {settle} keeps the {rows} settling rows recorded",
+                rows=0,
+                ticks=0,
+                log_path=None,
+            )
         made = folder.made_here
         folder.abandon()
         if made and not folder.path.exists():

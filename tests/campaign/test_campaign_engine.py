@@ -22,6 +22,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 from wbc.campaign.compare import TIMING_COLUMNS, run_campaign, summary_rows
 from wbc.campaign.engine import dask_executor, process_pool
 from wbc.campaign.lip_limit import capture_impulse, lip_problem
@@ -134,3 +136,27 @@ def test_killed_campaign_resumes_without_rerun_and_dask_matches(tmp_path: Path) 
     for row in summary_rows(fresh):
         assert row["J_min"] > 0.0 and math.isfinite(row["region_fraction"])
         assert 0.0 < row["region_fraction"] < 1.0
+
+
+def test_scheduler_address_path_matches_the_process_pool(tmp_path: Path) -> None:
+    """``--scheduler ADDRESS``: the executor of a Dask scheduler given by its address (here a
+    LocalCluster's, started by the test as a user would start one) gives the pool's table."""
+    distributed = pytest.importorskip("distributed", reason="optional dependency dask missing")
+    path = tmp_path / "tiny.yaml"
+    path.write_text(SMALL.replace("max_runs: 6", "max_runs: 2"))
+    campaign = load_campaign(path)
+    with process_pool(2) as pool:
+        pooled = run_campaign(campaign, tmp_path / "pool", pool)
+    write_report(pooled, tmp_path / "pool")
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        dask_executor(cluster.scheduler_address) as executor,
+    ):
+        remote = run_campaign(campaign, tmp_path / "remote", executor)
+    write_report(remote, tmp_path / "remote")
+    assert remote.stats.executed == len(remote.runs) == len(pooled.runs) >= 4
+    assert _rows(tmp_path / "pool" / "runs.csv", RUN_TIMING) == _rows(
+        tmp_path / "remote" / "runs.csv", RUN_TIMING
+    )

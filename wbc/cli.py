@@ -130,15 +130,9 @@ def _run(args: argparse.Namespace, scenario: Scenario, folder: OutputFolder) -> 
     bar), print the summary, draw Fig. 7 for a balance-controller run, write the report."""
     from wbc.report.fig7 import FIG7_FILES, plot_fig7
     from wbc.report.html_report import REPORT_FILE
-    from wbc.sim.runner import SETTLE_FILE, RunInterrupted, prepare_run, run_prepared
+    from wbc.sim.runner import prepare_in, run_prepared
 
-    try:
-        prepared = prepare_run(scenario, settle_log=lambda: folder.new_path(SETTLE_FILE))
-    except KeyboardInterrupt:
-        raise RunInterrupted.before_start(folder) from None
-    except BaseException:
-        folder.abandon()
-        raise
+    prepared = prepare_in(scenario, folder)
     observers = _attach_observers(args, scenario, prepared, folder)
     try:
         if args.record_qps:  # every QP the controller solves, to one .npz (wbc bench reads it)

@@ -46,8 +46,8 @@ from wbc.config.fields import (
     number,
 )
 from wbc.config.strategies import resolve_solver_name
-from wbc.config.validation import validate
-from wbc.config.yaml_source import ConfigSource, load_yaml
+from wbc.config.validation import load_file
+from wbc.config.yaml_source import ConfigSource
 
 __all__ = [
     "STRATEGIES",
@@ -343,6 +343,4 @@ def load_campaign(
     Raises:
         ConfigError: one line ``file:line: key.path: problem[; allowed: ...]``.
     """
-    data, source = load_yaml(path, mapping=True)
-    context = {"robots": robots, "solvers": solvers}
-    return validate(Campaign, data, source, context={k: v for k, v in context.items() if v})
+    return load_file(Campaign, path, robots=robots, solvers=solvers)

@@ -42,8 +42,8 @@ from wbc.config.fields import (
 )
 from wbc.config.outcome import FallConfig
 from wbc.config.strategies import BalanceControllerConfig, WbcQpConfig
-from wbc.config.validation import validate
-from wbc.config.yaml_source import ConfigSource, load_yaml
+from wbc.config.validation import load_file
+from wbc.config.yaml_source import ConfigSource
 
 __all__ = [
     "MAX_CONTROL_PERIOD",
@@ -314,9 +314,7 @@ def load_scenario(
     Raises:
         ConfigError: one line ``file:line: key.path: problem[; allowed: ...]``.
     """
-    data, source = load_yaml(path, mapping=True)
-    context = {"robots": robots, "solvers": solvers}
-    return validate(Scenario, data, source, context={k: v for k, v in context.items() if v})
+    return load_file(Scenario, path, robots=robots, solvers=solvers)
 
 
 def check_frames(scenario: Scenario, frame_names: Sequence[str]) -> None:

@@ -14,14 +14,15 @@ phrased here from the error's type, location and context alone::
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
 from pydantic_core import ErrorDetails
 
 from wbc.config.fields import CONFIG_ERROR_TYPE, render
-from wbc.config.yaml_source import ConfigSource
+from wbc.config.yaml_source import ConfigSource, load_yaml
 from wbc.exceptions import ConfigError
 
 __all__ = ["validate"]
@@ -54,6 +55,29 @@ def validate(
         return model_cls.model_validate(data, context={**(context or {}), "source": source})
     except ValidationError as exc:
         raise _to_config_error(exc.errors(include_url=False)[0], source) from None
+
+
+def load_file(
+    model_cls: type[ModelT],
+    path: str | Path,
+    *,
+    robots: Sequence[str] | None = None,
+    solvers: Sequence[str] | None = None,
+) -> ModelT:
+    """Read a YAML mapping from ``path`` and :func:`validate` it (a scenario, a campaign).
+
+    Args:
+        model_cls: the record type.
+        path: the YAML file; shown in messages exactly as given.
+        robots: robot names to accept (``None``: not checked here).
+        solvers: QP solver names to accept (``None``: not checked here).
+
+    Raises:
+        ConfigError: one line ``file:line: key.path: problem[; allowed: ...]``.
+    """
+    data, source = load_yaml(path, mapping=True)
+    context = {"robots": robots, "solvers": solvers}
+    return validate(model_cls, data, source, context={k: v for k, v in context.items() if v})
 
 
 def _to_config_error(error: ErrorDetails, source: ConfigSource) -> ConfigError:

@@ -16,7 +16,7 @@ COP is reachable, :math:`\\sum_i w_i = W_{act}` exactly. The contact wrench abou
 
 and the joint torques are those that make exactly these contact wrenches act while the stance
 feet stay put and the swing foot follows its trajectory
-(:func:`~wbc.distribution.contact_dynamics.torques_for_contact_wrenches`): the Jacobian mapping
+(:class:`~wbc.distribution.contact_dynamics.ContactTorqueMap`): the Jacobian mapping
 :math:`-\\sum_i J_{i,j}^T w_i` plus the legs' own gravity, velocity and inertia terms from the
 model. (The quasi-static map :math:`\\tau = h_j - \\sum_i J_{i,j}^T w_i` alone let the support
 foot roll off its edge in single support.)

@@ -28,7 +28,7 @@ from scipy.linalg import lapack
 
 from wbc.model.robot_model import RobotModel
 
-__all__ = ["ContactTorqueMap", "torques_for_contact_wrenches"]
+__all__ = ["ContactTorqueMap"]
 
 
 class ContactTorqueMap:
@@ -67,7 +67,15 @@ class ContactTorqueMap:
         wrenches: np.ndarray,
         foot_accelerations: np.ndarray,
     ) -> tuple[np.ndarray, np.ndarray]:
-        """Torques (nj,) and accelerations (nv,) (see :func:`torques_for_contact_wrenches`)."""
+        """Torques (nj,) and accelerations (nv,) of the system above.
+
+        Args:
+            stance: which feet carry a contact wrench.
+            wrenches: per-foot contact wrench (force, moment about the sole origin), world
+                (n, 6).
+            foot_accelerations: desired sole accelerations (n, 6), classical,
+                LOCAL_WORLD_ALIGNED; every foot is constrained (stance feet usually to ~0).
+        """
         model, nv, A, b = self.model, self.nv, self._A, self._b
         joints = self._joints
         A[:nv, :nv] = model.M
@@ -90,25 +98,3 @@ class ContactTorqueMap:
         if info != 0:  # not positive definite (a rank-deficient A): a general solve
             solution = np.linalg.solve(N, self._rhs)
         return solution[nv:], solution[:nv]
-
-
-def torques_for_contact_wrenches(
-    model: RobotModel,
-    stance: tuple[bool, ...],
-    wrenches: np.ndarray,
-    foot_accelerations: np.ndarray,
-    regularization: float = 1e-8,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Torques (nj,) and accelerations (nv,) of the system above (a one-off
-    :class:`ContactTorqueMap`; the strategies keep one).
-
-    Args:
-        model: updated robot model (M, h, sole Jacobians and drifts).
-        stance: which feet carry a contact wrench.
-        wrenches: per-foot contact wrench (force, moment about the sole origin), world (n, 6).
-        foot_accelerations: desired sole accelerations (n, 6), classical, LOCAL_WORLD_ALIGNED;
-            every foot is constrained (stance feet usually to ~0).
-        regularization: weight of :math:`\\lVert\\tau\\rVert^2` in the damped solve [-].
-    """
-    solver = ContactTorqueMap(model, len(stance), regularization)
-    return solver.solve(stance, wrenches, foot_accelerations)

@@ -1,7 +1,7 @@
 """Desired sole accelerations of a tick from the contact plan: stance feet held, swing foot tracked.
 
 Used by the strategies that map contact wrenches to torques through the exact inverse dynamics
-(:func:`~wbc.distribution.contact_dynamics.torques_for_contact_wrenches`): every foot gets a
+(:class:`~wbc.distribution.contact_dynamics.ContactTorqueMap`): every foot gets a
 desired classical sole acceleration (6,), LOCAL_WORLD_ALIGNED —
 
 * a stance foot: a PD pull back to its anchor (its position at the last touchdown) at rest, flat

@@ -32,7 +32,7 @@ choose, which is what lets each foot's COP stay inside its own sole (the issue t
 ``alpha_split`` to re-derive the foot COPs from eq. 1).
 
 Torques: the same exact inverse-dynamics map as ``alpha_split``
-(:func:`~wbc.distribution.contact_dynamics.torques_for_contact_wrenches`), then limited to the
+(:class:`~wbc.distribution.contact_dynamics.ContactTorqueMap`), then limited to the
 motors' torque limits (a map, not a QP over τ: the limits are enforced by clipping, counted in
 :attr:`WrenchQp.clipped_ticks`).
 

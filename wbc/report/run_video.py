@@ -12,10 +12,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, Protocol
 
-import numpy as np
-
 from wbc.config.scenario import PushConfig
-from wbc.report.video import Arrow, Overlay, VideoWriter
+from wbc.report.video import VideoWriter, balance_overlay, push_arrow
 
 __all__ = ["VIDEO_FILE", "attach_video"]
 
@@ -70,25 +68,13 @@ def attach_video(
         if not writer.due(state.t):
             return
         mid = state.t - half_tick  # the step just taken
-        arrows = []
-        for body_id, push in push_bodies:
-            if body_id >= 0 and push.start <= mid < push.end:
-                rotation = data.xmat[body_id].reshape(3, 3)
-                origin = data.xpos[body_id] + rotation @ np.asarray(push.point, float)
-                arrows.append(Arrow(origin=origin.copy(), force=np.asarray(push.force, float)))
+        arrows = [
+            push_arrow(data, body_id, push.point, push.force)
+            for body_id, push in push_bodies
+            if body_id >= 0 and push.start <= mid < push.end
+        ]
         balance = getattr(balance_of, "last_balance", None)
-        cop = np.asarray(state.contacts.cop_world, float)[:2]
-        if balance is None:
-            overlay = Overlay(cop=cop, arrows=tuple(arrows))
-        else:
-            overlay = Overlay(
-                sp=balance.sp.vertices,
-                sz=balance.sz.vertices,
-                icp=balance.icp,
-                cop_d=balance.cop_d,
-                cop=cop,
-                arrows=tuple(arrows),
-            )
+        overlay = balance_overlay(balance, state.contacts.cop_world, arrows)
         writer.add_frame(state.t, overlay)
 
     plant.observers.append(observe)

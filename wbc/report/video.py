@@ -30,7 +30,15 @@ from wbc.exceptions import WbcError
 if TYPE_CHECKING:
     import mujoco
 
-__all__ = ["Arrow", "Overlay", "VideoWriter", "draw_overlay", "select_headless_gl"]
+__all__ = [
+    "Arrow",
+    "Overlay",
+    "VideoWriter",
+    "balance_overlay",
+    "draw_overlay",
+    "push_arrow",
+    "select_headless_gl",
+]
 
 #: Colours (RGBA) of Fig. 7 (c) where the floor allows: ICP blue (tab:blue), desired COP red
 #: (tab:red), measured COP black, pushes orange (Fig. 7's push colour); SP and SZ white (Fig. 7
@@ -111,6 +119,32 @@ class Overlay:
     cop_d: np.ndarray | None = None
     cop: np.ndarray | None = None
     arrows: Sequence[Arrow] = field(default_factory=tuple)
+
+
+def push_arrow(
+    data: mujoco.MjData, body_id: int, point: Sequence[float], force: Sequence[float]
+) -> Arrow:
+    """The arrow of a push on body ``body_id`` at ``point`` (body frame [m]) with world ``force``
+    [N], at the body's current pose in ``data``."""
+    rotation = data.xmat[body_id].reshape(3, 3)
+    origin = data.xpos[body_id] + rotation @ np.asarray(point, float)
+    return Arrow(origin=origin.copy(), force=np.asarray(force, float))
+
+
+def balance_overlay(balance: Any | None, cop_xy: np.ndarray, arrows: Sequence[Arrow]) -> Overlay:
+    """A frame's overlay from the balance layer's last output (``sp``, ``sz``, ``icp``,
+    ``cop_d``; None for a controller without one), the measured COP and the pushes' arrows."""
+    cop = np.asarray(cop_xy, float)[:2]
+    if balance is None:
+        return Overlay(cop=cop, arrows=tuple(arrows))
+    return Overlay(
+        sp=balance.sp.vertices,
+        sz=balance.sz.vertices,
+        icp=balance.icp,
+        cop_d=balance.cop_d,
+        cop=cop,
+        arrows=tuple(arrows),
+    )
 
 
 class VideoWriter:

@@ -20,10 +20,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
-
 from wbc.config.scenario import PushConfig
-from wbc.report.video import Arrow, Overlay, draw_overlay
+from wbc.report.video import Overlay, balance_overlay, draw_overlay, push_arrow
 
 __all__ = ["KEY_PAUSE", "KEY_PUSH", "ViewerKeys", "view", "view_loop"]
 
@@ -56,28 +54,16 @@ class ViewerKeys:
 def _overlay(
     plant: Any, controller: Any, pushes: Sequence[tuple[int, PushConfig, float]]
 ) -> Overlay:
-    import mujoco  # noqa: F401  (data arrays below)
-
-    data, t = plant.data, plant.time
-    arrows = []
-    for body_id, push, start in pushes:
-        if body_id >= 0 and start <= t < start + push.duration:
-            rotation = data.xmat[body_id].reshape(3, 3)
-            origin = data.xpos[body_id] + rotation @ np.asarray(push.point, float)
-            arrows.append(Arrow(origin=origin.copy(), force=np.asarray(push.force, float)))
+    """The overlay at the plant's current time: the pushes acting now (``(body id, push,
+    start)``), the balance layer's last output, the measured COP."""
+    t = plant.time
+    arrows = [
+        push_arrow(plant.data, body_id, push.point, push.force)
+        for body_id, push, start in pushes
+        if body_id >= 0 and start <= t < start + push.duration
+    ]
     balance = getattr(getattr(controller, "controller", None), "last_balance", None)
-    state = plant.state()
-    cop = np.asarray(state.contacts.cop_world, float)[:2]
-    if balance is None:
-        return Overlay(cop=cop, arrows=tuple(arrows))
-    return Overlay(
-        sp=balance.sp.vertices,
-        sz=balance.sz.vertices,
-        icp=balance.icp,
-        cop_d=balance.cop_d,
-        cop=cop,
-        arrows=tuple(arrows),
-    )
+    return balance_overlay(balance, plant.state().contacts.cop_world, arrows)
 
 
 def view_loop(

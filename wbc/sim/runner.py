@@ -41,6 +41,7 @@ __all__ = [
     "RunSummary",
     "build_plant",
     "default_out_dir",
+    "prepare_in",
     "prepare_run",
     "run_prepared",
     "run_scenario",
@@ -314,14 +315,24 @@ def run_scenario(scenario: Scenario, out_dir: Path | OutputFolder | None = None)
         RunInterrupted: Ctrl-C; its message says what was kept.
     """
     folder = _output_folder(out_dir, scenario)
+    return run_prepared(scenario, prepare_in(scenario, folder), folder)
+
+
+def prepare_in(scenario: Scenario, folder: OutputFolder) -> PreparedRun:
+    """:func:`prepare_run` for a run into ``folder``: its settling logged there
+    (:data:`SETTLE_FILE`); on Ctrl-C a :class:`RunInterrupted` saying what was kept, on any
+    other error the folder abandoned (its new, empty folders removed).
+
+    Raises:
+        RunInterrupted, and what :func:`prepare_run` raises.
+    """
     try:
-        prepared = prepare_run(scenario, settle_log=lambda: folder.new_path(SETTLE_FILE))
+        return prepare_run(scenario, settle_log=lambda: folder.new_path(SETTLE_FILE))
     except KeyboardInterrupt:
         raise RunInterrupted.before_start(folder) from None
     except BaseException:
         folder.abandon()
         raise
-    return run_prepared(scenario, prepared, folder)
 
 
 class RunInterrupted(KeyboardInterrupt):

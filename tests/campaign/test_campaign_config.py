@@ -67,6 +67,16 @@ def test_default_campaign_compares_the_three_strategies_on_exo12() -> None:
             ":4: axes.delay[0]:",
             "2 is not a valid delay",
         ),
+        (
+            "strategies:\n  - {strategy: wbc_qp}\naxes:\n  push_timing: [quiet, steps]\n",
+            ":4: axes.push_timing[1]:",
+            "allowed: quiet, correction, step",
+        ),
+        (
+            "strategies:\n  - {strategy: wbc_qp}\ntiming:\n  step: 0\n",
+            ":4: timing.step:",
+            "expected a number > 0, got 0",
+        ),
     ],
 )
 def test_bad_campaign_is_one_located_line_exit_2(

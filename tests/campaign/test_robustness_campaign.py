@@ -24,6 +24,7 @@ bisection: {{tolerance: 0.25, upper: 0.6, max_runs: 6}}
 axes:
   push_body: [pelvis]
   push_start: [0.05]
+  push_timing: [correction, step]
   operator_mass: [1.3]
   friction: [0.3]
   noise_q: [0.002]
@@ -41,7 +42,7 @@ def test_every_axis_runs_and_gets_its_plot(tmp_path: Path) -> None:
         outcome = run_campaign(campaign, tmp_path / "out", pool)
     written = write_report(outcome, tmp_path / "out")
     plots = [p for p in written if p.suffix == ".png"]
-    assert len(plots) == len(campaign.conditions()) == 8
+    assert len(plots) == len(campaign.conditions()) == 10
     rows = summary_rows(outcome)
     nominal = next(r for r in rows if r["condition"] == "nominal")
     assert nominal["J_min"] > 0.0

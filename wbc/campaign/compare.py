@@ -20,7 +20,7 @@ from wbc.campaign.engine import ChainKey, EngineStats, Progress, run_chains
 from wbc.campaign.lip_limit import capture_region, lip_problem
 from wbc.campaign.spec import RunSpec, build_spec, direction_angle
 from wbc.campaign.store import ResultStore
-from wbc.config.campaign import Campaign
+from wbc.config.campaign import Campaign, Condition
 from wbc.config.scenario import load_scenario
 from wbc.model.robot import load_robot
 
@@ -61,6 +61,11 @@ class CampaignOutcome:
     def conditions(self) -> list[str]:
         """Condition labels, nominal first."""
         return [c.label(self.campaign.condition) for c in self.campaign.conditions()]
+
+    @property
+    def condition_records(self) -> dict[str, Condition]:
+        """Each condition by its label."""
+        return {c.label(self.campaign.condition): c for c in self.campaign.conditions()}
 
     @property
     def labels(self) -> list[str]:

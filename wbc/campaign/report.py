@@ -121,6 +121,25 @@ def markdown_table(rows: list[dict[str, Any]], condition: str) -> str:
     return "\n".join(lines)
 
 
+def _timing_note(outcome: CampaignOutcome, condition: str, timing: str) -> str:
+    """How the pushes of a ``push_timing`` condition came (primer, trigger, how often it held)."""
+    primer = outcome.campaign.timing
+    impulse = primer.correction if timing == "correction" else primer.step
+    event = (
+        "the first tick of the correction (ICP outside the stability zone)"
+        if timing == "correction"
+        else "the first tick of the step's swing"
+    )
+    runs = [r for s, r in outcome.runs if s.condition == condition]
+    held = sum(1 for r in runs if r["push_trigger"] == timing)
+    return (
+        f"A primer push of {impulse:g} N s ({primer.duration:g} s, {primer.direction:g}° from "
+        f"forward) comes first; the bisected push starts at {event}, which came in {held} of "
+        f"{len(runs)} runs (the others: {primer.deadline:g} s after the primer's start). The "
+        "dashed curve is the LIP limit from quiet stance, the reference of every condition."
+    )
+
+
 def write_report(outcome: CampaignOutcome, out: Path, wall: float | None = None) -> list[Path]:
     """Plots, ``table.csv``, ``runs.csv`` and ``report.md`` in ``out``; the paths written."""
     rows = summary_rows(outcome)
@@ -151,7 +170,11 @@ def write_report(outcome: CampaignOutcome, out: Path, wall: float | None = None)
             else (f"capture_regions_{_slug(condition)}.png")
         )
         written.append(plot_regions(outcome, condition, out / name))
-        text += [f"## {condition}", "", f"![capture regions, {condition}]({name})", ""]
+        text += [f"## {condition}", ""]
+        timing = outcome.condition_records[condition].push_timing
+        if timing != "quiet":
+            text += [_timing_note(outcome, condition, timing), ""]
+        text += [f"![capture regions, {condition}]({name})", ""]
         text += [markdown_table(rows, condition), ""]
     report = out / "report.md"
     report.write_text("\n".join(text), encoding="utf-8")

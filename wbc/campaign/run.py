@@ -5,6 +5,13 @@ The run is built from its :class:`~wbc.campaign.spec.RunSpec` with
 the robustness axes applied (:mod:`wbc.campaign.perturb`), then ticked here:
 ``plant.measure()`` → (noise, delay) → controller → ``plant.step``. It ends
 
+For a ``push_timing`` other than ``quiet`` the scenario's push is the campaign's primer and the
+bisected push (:attr:`~wbc.campaign.spec.RunSpec.timed_push`) is scheduled on the plant at the
+first tick, from the primer's start, where the controller's output at that tick shows the
+trigger: a ``correction`` (the balance case is ``outside_sz``) or a ``step`` (the contact phase
+is no longer double support: the swing has begun); at the spec's ``deadline`` it is scheduled
+whatever the case. ``push_start`` and ``push_trigger`` record when and why.
+
 * **stood** once the robot is at rest after the push: double support, no step planned, the ICP
   inside the support polygon and the COM's horizontal speed below ``rest_speed`` for
   ``rest_hold`` without a break (then it stays up: the ICP can be held where it is);
@@ -14,7 +21,7 @@ the robustness axes applied (:mod:`wbc.campaign.perturb`), then ticked here:
   the robot at rest (``not at rest ...``).
 
 Metrics, from the controller's ``last_balance`` / ``last_contacts`` and MuJoCo's measurements,
-from the push's start to the run's end:
+from the (first) push's start to the run's end:
 
 * ICP tracking :math:`e = |\\xi - \\xi^d|`: RMS and peak [m];
 * COP margin: per stance foot (normal force above 5 % of the weight) the measured COP in its
@@ -22,7 +29,10 @@ from the push's start to the run's end:
 * commanded torques: peak :math:`\\max|\\tau|` [N m], RMS over ticks and joints [N m], peak as a
   fraction of the motor limits;
 * friction: measured :math:`|f_t| / f_n` of the loaded feet over the ground's μ, peak [-];
-* steps taken; control tick time (``last_timings['total']``) median and max [µs].
+* steps taken; the bisected push's start [s] and trigger (``time``: quiet stance,
+  ``correction`` / ``step``: its trigger held, ``deadline``: it did not); the impulse the
+  plant applied, primer included, ``impulse_x``, ``impulse_y`` [N s] (world axes);
+* control tick time (``last_timings['total']``) median and max [µs].
 """
 
 from __future__ import annotations
@@ -34,6 +44,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from wbc.balance.cases import BalanceCase
 from wbc.balance.contact_plan import Phase
 from wbc.campaign.perturb import (
     MeasurementFilter,
@@ -43,6 +54,7 @@ from wbc.campaign.perturb import (
 )
 from wbc.campaign.spec import RunSpec
 from wbc.exceptions import ControllerStopped, SimulationDiverged, WbcError
+from wbc.plant.push import Push
 from wbc.sim.controllers import BalanceRun
 from wbc.sim.runner import prepare_run
 
@@ -62,6 +74,10 @@ class RunResult:
     reason: str
     t_end: float
     steps: int
+    push_start: float
+    push_trigger: str
+    impulse_x: float
+    impulse_y: float
     icp_rms: float
     icp_peak: float
     cop_margin_min: float
@@ -113,7 +129,13 @@ def run_spec(spec: RunSpec) -> RunResult:
     hx, hy = robot.sole_half_size()
     sites = [plant.model.site(s).id for s in ("left_sole", "right_sole")]
     loaded = _LOADED_FRACTION * robot.mass * 9.81
-    push = scenario.pushes[0]
+    first_push = scenario.pushes[0]
+    push = spec.bisected_push()
+    timing = condition.push_timing
+    pending = spec.timed_push is not None
+    deadline = math.inf if spec.deadline is None else spec.deadline
+    push_start, push_end = (math.nan, math.inf) if pending else (push.start, push.end)
+    push_trigger = "time"
     outcome = spec.outcome
     rest_speed, rest_hold = float(outcome["rest_speed"]), float(outcome["rest_hold"])
     cos_tilt = math.cos(math.radians(float(outcome["fall_tilt"])))
@@ -137,13 +159,24 @@ def run_spec(spec: RunSpec) -> RunResult:
             b, c = controller.last_balance, controller.last_contacts
             tick_times.append(controller.last_timings.get("total", math.nan))
             t = plant.time
+            if pending and t >= push.start - 1e-12:
+                if timing == "correction":
+                    due = b is not None and b.case is BalanceCase.OUTSIDE_SZ
+                else:
+                    due = c is not None and c.phase is not Phase.DOUBLE_SUPPORT
+                if due or t >= deadline - 1e-12:
+                    plant.add_push(
+                        Push(push.body, push.point, push.force, t, push.duration)  # type: ignore[arg-type]
+                    )
+                    pending, push_start, push_end = False, t, t + push.duration
+                    push_trigger = timing if due else "deadline"
             poses = [
                 (plant.data.site_xpos[s].copy(), plant.data.site_xmat[s].reshape(3, 3).copy())
                 for s in sites
             ]
             state = plant.step(tau)
             t_end = state.t
-            if t >= push.start and b is not None:
+            if t >= first_push.start and b is not None:
                 e = float(math.hypot(*(b.icp - b.icp_d)))
                 icp_sq += e * e
                 icp_peak = max(icp_peak, e)
@@ -167,7 +200,7 @@ def run_spec(spec: RunSpec) -> RunResult:
                 reason = f"base tilted {math.degrees(math.acos(max(-1.0, upright))):.0f} deg"
                 break
             at_rest = (
-                t >= push.end
+                t >= push_end
                 and b is not None
                 and c is not None
                 and c.phase is Phase.DOUBLE_SUPPORT
@@ -191,6 +224,10 @@ def run_spec(spec: RunSpec) -> RunResult:
         reason=reason,
         t_end=round(t_end, 6),
         steps=int(controller.stepping.steps_taken),
+        push_start=round(push_start, 6),
+        push_trigger=push_trigger,
+        impulse_x=float(plant.impulse_applied[0]),
+        impulse_y=float(plant.impulse_applied[1]),
         icp_rms=math.sqrt(icp_sq / n_icp) if n_icp else math.nan,
         icp_peak=icp_peak,
         cop_margin_min=margin if math.isfinite(margin) else math.nan,

@@ -24,7 +24,7 @@ from wbc.config.strategies import WbcQpConfig
 
 __all__ = ["SPEC_VERSION", "RunSpec", "build_spec", "direction_angle"]
 
-SPEC_VERSION = 1
+SPEC_VERSION = 2
 """Bumped when the meaning of a run's result changes (metrics, criteria), so that old results
 are not reused."""
 
@@ -50,6 +50,10 @@ class RunSpec:
         axes: the :class:`~wbc.config.campaign.Condition` values, ``model_dump``.
         outcome: how the run ends (:class:`~wbc.config.campaign.OutcomeConfig`), ``model_dump``.
         seed: noise seed of the campaign.
+        timed_push: for a ``push_timing`` other than ``quiet``, the bisected push (a
+            ``PushConfig`` dump whose ``start`` is the earliest it may come: the primer's
+            start), applied by the run at its trigger; the scenario's only push is then the
+            primer. None: the scenario's push is the bisected one.
     """
 
     label: str
@@ -61,6 +65,8 @@ class RunSpec:
     axes: dict[str, Any] = field(repr=False)
     outcome: dict[str, Any] = field(repr=False)
     seed: int = 0
+    timed_push: dict[str, Any] | None = field(default=None, repr=False)
+    deadline: float | None = None
 
     @property
     def key(self) -> str:
@@ -74,6 +80,8 @@ class RunSpec:
             "axes": self.axes,
             "outcome": self.outcome,
             "seed": self.seed,
+            "timed_push": self.timed_push,
+            "deadline": self.deadline,
         }
         text = json.dumps(payload, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()
@@ -85,6 +93,12 @@ class RunSpec:
     def condition_record(self) -> Condition:
         """The axis values."""
         return Condition.model_validate(self.axes)
+
+    def bisected_push(self) -> PushConfig:
+        """The push whose impulse the bisection searches (``start``: see ``timed_push``)."""
+        if self.timed_push is not None:
+            return PushConfig.model_validate(self.timed_push)
+        return self.scenario_record().pushes[0]
 
 
 @cache
@@ -104,9 +118,13 @@ def build_spec(
 
     The preset's pushes are replaced by one push of force :math:`J/T (\\cos\\theta,
     \\sin\\theta, 0)` [N] on [start, start + T]; the scenario lasts until ``recovery`` after
-    it; the entry's solver replaces the preset's, the campaign's ``outcome.max_iter`` the failure
-    policy's; for ``wbc_qp`` the torque-limit constraint's
-    scale is multiplied by the condition's ``torque_scale`` (the controller knows its motors).
+    it. For a ``push_timing`` other than ``quiet`` the scenario's push is the campaign's primer
+    (:class:`~wbc.config.campaign.TimingConfig`) from ``start``, the bisected push is kept in
+    :attr:`RunSpec.timed_push` for the run to apply at its trigger, and the scenario lasts
+    until ``recovery`` after the latest end that push can have. The entry's solver replaces
+    the preset's, the campaign's ``outcome.max_iter`` the failure policy's; for ``wbc_qp`` the
+    torque-limit constraint's scale is multiplied by the condition's ``torque_scale`` (the
+    controller knows its motors).
     """
     scenario = _preset(campaign.preset_path(entry))
     push = campaign.push
@@ -123,6 +141,27 @@ def build_spec(
         start=start,
         duration=duration,
     )
+    pushes: tuple[PushConfig, ...] = (push_record,)
+    timed_push: dict[str, Any] | None = None
+    deadline: float | None = None
+    end = start + duration
+    if condition.push_timing != "quiet":
+        timing = campaign.timing
+        primer_impulse = timing.correction if condition.push_timing == "correction" else timing.step
+        heading = math.radians(timing.direction)
+        primer_force = primer_impulse / timing.duration
+        pushes = (
+            PushConfig(
+                body=body,
+                point=push.point,
+                force=(primer_force * math.cos(heading), primer_force * math.sin(heading), 0.0),
+                start=start,
+                duration=timing.duration,
+            ),
+        )
+        timed_push = push_record.model_dump(mode="json")
+        deadline = start + timing.deadline
+        end = max(start + timing.duration, deadline + duration)
     controller = scenario.controller
     update: dict[str, Any] = {}
     if entry.solver is not None:
@@ -139,8 +178,8 @@ def build_spec(
         controller = controller.model_copy(update=update)
     run = scenario.model_copy(
         update={
-            "pushes": (push_record,),
-            "duration": start + duration + campaign.recovery,
+            "pushes": pushes,
+            "duration": end + campaign.recovery,
             "controller": controller,
         }
     )
@@ -154,4 +193,6 @@ def build_spec(
         axes=condition.model_dump(mode="json"),
         outcome=campaign.outcome.model_dump(mode="json"),
         seed=campaign.seed,
+        timed_push=timed_push,
+        deadline=deadline,
     )

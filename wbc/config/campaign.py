@@ -57,7 +57,9 @@ __all__ = [
     "CampaignPush",
     "Condition",
     "OutcomeConfig",
+    "PushTiming",
     "StrategyEntry",
+    "TimingConfig",
     "load_campaign",
 ]
 
@@ -119,6 +121,34 @@ class CampaignPush(Record):
     duration: PositiveFloat = 0.1
 
 
+PushTiming = Literal["quiet", "correction", "step"]
+"""When the bisected push comes: in quiet stance (at the campaign push's ``start``), or at the
+first tick of a correction (case 2, the ICP outside the stability zone) or of a step's swing
+(the first tick out of double support) that a primer push (:class:`TimingConfig`) caused."""
+
+
+class TimingConfig(Record):
+    """The primer push of the ``push_timing`` axis: what puts the robot into a correction or a
+    step before the bisected push arrives.
+
+    The primer is a push on the campaign push's body and point, from its ``start``, for
+    ``duration`` [s], horizontal in direction ``direction`` [deg] (0: forward +x, 90: left +y),
+    of impulse ``correction`` or ``step`` [N s]. The bisected push then starts at the first
+    tick the trigger holds (:data:`PushTiming`); if it has not by ``deadline`` [s] after the
+    primer's start, the push starts then (the run's ``push_start`` records when it came).
+
+    The defaults suit exo12's presets (from quiet stance, 0.1 s forward on the phantom): 28 N s
+    takes every strategy's ICP out of the stability zone but not out of the support polygon,
+    40 N s makes each of them step, lift-off 0.09 s after the primer's start.
+    """
+
+    direction: number(ge=-360.0, le=360.0) = 0.0
+    duration: PositiveFloat = 0.1
+    correction: PositiveFloat = 28.0
+    step: PositiveFloat = 40.0
+    deadline: PositiveFloat = 1.0
+
+
 class BisectionConfig(Record):
     """Search of the largest survived impulse in one direction.
 
@@ -163,6 +193,8 @@ class Condition(Record):
         push_body: body pushed; None: the campaign push's.
         push_start: push start [s]; None: the campaign push's.
         push_duration: push duration [s]; None: the campaign push's.
+        push_timing: when the push comes (:data:`PushTiming`): ``quiet`` stance, or at the
+            start of a ``correction`` or of a ``step`` caused by the campaign's primer push.
         operator_mass: the controller's model has the operator (phantom) body's mass and
             inertia scaled by this, the plant has the true one (so both mass and COM are off).
         friction: ground friction coefficient μ of the plant's contacts; None: the model's.
@@ -176,6 +208,7 @@ class Condition(Record):
     push_body: Name | None = None
     push_start: NonNegativeFloat | None = None
     push_duration: PositiveFloat | None = None
+    push_timing: PushTiming = "quiet"
     operator_mass: PositiveFloat = 1.0
     friction: PositiveFloat | None = None
     noise_q: NonNegativeFloat = 0.0
@@ -211,6 +244,7 @@ class Axes(Record):
     push_body: _values(Name, "a list of body names") = ()
     push_start: _values(NonNegativeFloat, "a list of numbers >= 0") = ()
     push_duration: _values(PositiveFloat, "a list of numbers > 0") = ()
+    push_timing: _values(PushTiming, "a list of quiet, correction, step") = ()
     operator_mass: _values(PositiveFloat, "a list of numbers > 0") = ()
     friction: _values(PositiveFloat, "a list of numbers > 0") = ()
     noise_q: _values(NonNegativeFloat, "a list of numbers >= 0") = ()
@@ -243,6 +277,7 @@ class Campaign(Record):
         directions: number of push directions, :math:`\\theta_k = 2\\pi k / n` (0: forward,
             +x; π/2: left, +y).
         push: the single push.
+        timing: the primer push of the ``push_timing`` axis.
         recovery: time after the push's end the robot has to come to rest [s].
         outcome: how a run ends (stood, fell).
         bisection: the search of the largest survived impulse.
@@ -260,6 +295,7 @@ class Campaign(Record):
     )
     directions: PositiveInt = 16
     push: CampaignPush = Field(default_factory=CampaignPush)
+    timing: TimingConfig = Field(default_factory=TimingConfig)
     recovery: PositiveFloat = 2.0
     outcome: OutcomeConfig = Field(default_factory=OutcomeConfig)
     bisection: BisectionConfig = Field(default_factory=BisectionConfig)

@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 import pandas as pd
+import pytest
 
 from wbc.sim.outputs import MANIFEST
 
@@ -46,10 +47,12 @@ def _start(tmp_path: Path, text: str, *args: str) -> tuple[subprocess.Popen[str]
     return proc, out
 
 
-def _interrupt(proc: subprocess.Popen[str]) -> tuple[str, float]:
-    """SIGINT; the stderr line and the seconds from the signal to the process's end."""
+def _interrupt(
+    proc: subprocess.Popen[str], signum: signal.Signals = signal.SIGINT
+) -> tuple[str, float]:
+    """SIGINT (or ``signum``); the stderr line and the seconds from the signal to the end."""
     t0 = time.monotonic()
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(signum)
     try:
         _, err = proc.communicate(timeout=30)
     finally:
@@ -132,7 +135,10 @@ def test_ctrl_c_inside_a_long_physics_tick_is_answered_between_chunks(tmp_path: 
     assert elapsed < BOUND, elapsed
 
 
-def test_ctrl_c_during_the_run_keeps_the_rows_it_says(tmp_path: Path) -> None:
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["ctrl_c", "sigterm"])
+def test_ctrl_c_during_the_run_keeps_the_rows_it_says(
+    tmp_path: Path, signum: signal.Signals
+) -> None:
     proc, out = _start(
         tmp_path,
         """\
@@ -148,7 +154,7 @@ def test_ctrl_c_during_the_run_keeps_the_rows_it_says(tmp_path: Path) -> None:
         if log.exists() and log.read_bytes().count(b"\n") > 200:
             break
         time.sleep(0.05)
-    line, elapsed = _interrupt(proc)
+    line, elapsed = _interrupt(proc, signum)
     assert elapsed < BOUND, elapsed
     match = re.fullmatch(
         rf"wbc: interrupted at t = [0-9.]+ s, in tick (\d+) of 900000: {re.escape(str(log))} "

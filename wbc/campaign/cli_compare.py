@@ -9,14 +9,19 @@ prints it, runs the campaign on a process pool (every core) or Dask, and writes 
 from __future__ import annotations
 
 import json
+import signal
 import sys
+import threading
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from datetime import datetime
 from pathlib import Path
 
 from wbc.campaign.compare import run_campaign, summary_rows
 from wbc.campaign.engine import Progress, dask_executor, process_pool
 from wbc.campaign.report import markdown_table, write_report
+from wbc.campaign.store import RESULTS_FILE, ResultStore
 from wbc.config.campaign import Campaign, load_campaign
 from wbc.exceptions import ConfigError
 from wbc.model.registry import robot_names
@@ -56,6 +61,24 @@ def output_folder(campaign: Campaign, out: str | None, root: Path = Path("runs")
     return folder
 
 
+@contextmanager
+def _terminate_as_interrupt() -> Iterator[None]:
+    """SIGTERM (``kill PID``) ends the campaign as Ctrl-C does: queued runs dropped, workers
+    stopped, finished runs kept (in the main thread only: signals are delivered there)."""
+
+    def interrupted(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, interrupted)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def compare(
     path: str,
     out: str | None,
@@ -75,8 +98,15 @@ def compare(
     print(f"wbc compare {path}: output folder {folder} ({engine})", flush=True)
     wall0 = time.monotonic()
     executor = dask_executor(scheduler, workers) if engine == "dask" else process_pool(workers)
-    with executor as pool:
-        outcome = run_campaign(campaign, folder, pool, Progress(sys.stderr))
+    try:
+        with _terminate_as_interrupt(), executor as pool:
+            outcome = run_campaign(campaign, folder, pool, Progress(sys.stderr))
+    except KeyboardInterrupt:
+        kept = len(ResultStore(folder).results)
+        raise KeyboardInterrupt(
+            f"compare interrupted: {kept} finished runs kept in {folder / RESULTS_FILE}; the "
+            f"same command with --out {folder} resumes"
+        ) from None
     wall = time.monotonic() - wall0
     written = write_report(outcome, folder, wall)
     stats = outcome.stats

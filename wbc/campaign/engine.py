@@ -15,6 +15,7 @@ import math
 import multiprocessing
 import os
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
@@ -41,12 +42,33 @@ ChainKey = tuple[str, str, int]
 """(strategy label, condition label, direction index)."""
 
 
+PARENT_POLL = 0.5
+"""How often a pool worker checks that the process that started it is alive [s]."""
+
+
+def _exit_with_parent(parent: int) -> None:
+    """Pool worker initializer: end this worker once ``parent`` has gone (killed with
+    SIGKILL, say): a worker of a dead pool waits for work forever otherwise."""
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(PARENT_POLL)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="wbc-parent-watch", daemon=True).start()
+
+
 @contextmanager
 def process_pool(workers: int | None = None) -> Iterator[Executor]:
     """A process pool of ``workers`` processes (default: every core), started with ``spawn``
-    (no MuJoCo state forked)."""
+    (no MuJoCo state forked); each worker ends by itself when this process is gone."""
     count = workers or os.cpu_count() or 1
-    pool = ProcessPoolExecutor(count, mp_context=multiprocessing.get_context("spawn"))
+    pool = ProcessPoolExecutor(
+        count,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=_exit_with_parent,
+        initargs=(os.getpid(),),
+    )
     try:
         yield pool
     except BaseException:  # interrupted: drop the queued runs (the store keeps the finished)
@@ -88,6 +110,14 @@ class Progress:
     stream: TextIO | None = sys.stderr
     started: float = field(default_factory=time.monotonic)
     last: float = 0.0
+    open_line: bool = False
+
+    def end_line(self) -> None:
+        """End the bar's line if one is being rewritten (before an error or a stop)."""
+        if self.stream is not None and self.open_line:
+            self.stream.write("\n")
+            self.stream.flush()
+            self.open_line = False
 
     def update(self, done: int, reused: int, total: int, *, final: bool = False) -> None:
         """Show ``done`` of ``total`` runs (``reused`` of them from the store)."""
@@ -102,6 +132,7 @@ class Progress:
         remaining = max(0, total - done)
         eta = "?" if ran == 0 else _duration(elapsed / ran * remaining)
         end = "\n" if final else ""
+        self.open_line = not final
         self.stream.write(
             f"\rcompare: {done}/{total} runs ({reused} reused), "
             f"{_duration(elapsed)} elapsed, ETA {eta}   {end}"
@@ -162,18 +193,23 @@ def run_chains(
 
     for key in chains:
         advance(key)
-    while pending:
-        finished, _ = wait(list(pending), return_when=FIRST_COMPLETED)
-        for future in finished:
-            key, spec = pending.pop(future)
-            result = future.result()
-            store.add(spec, result)
-            stats.executed += 1
-            stats.executed_keys.append(spec.key)
-            chains[key].record(spec.impulse, bool(result["stood"]))
-            advance(key)
+    try:
+        while pending:
+            finished, _ = wait(list(pending), return_when=FIRST_COMPLETED)
+            for future in finished:
+                key, spec = pending.pop(future)
+                result = future.result()
+                store.add(spec, result)
+                stats.executed += 1
+                stats.executed_keys.append(spec.key)
+                chains[key].record(spec.impulse, bool(result["stood"]))
+                advance(key)
+            if progress is not None:
+                progress.update(stats.executed + stats.reused, stats.reused, total())
+    except BaseException:  # interrupted, a run failed: what follows starts on a line of its own
         if progress is not None:
-            progress.update(stats.executed + stats.reused, stats.reused, total())
+            progress.end_line()
+        raise
     if progress is not None:
         progress.update(stats.executed + stats.reused, stats.reused, total(), final=True)
     return stats

@@ -11,6 +11,8 @@ its work in a forked child (:func:`run_supervised`); the parent only waits:
    the parent kills it and reports what is on disk: the rows of ``log.csv`` (written and
    flushed row by row; a partly written last line is not counted) and marks the output
    folder's manifest ``killed``.
+3. SIGTERM (``kill PID``) is answered as SIGINT, by the parent (passed on to the child) and by
+   the child if it receives one itself.
 
 Where ``os.fork`` does not exist (Windows) the work runs in-process.
 """
@@ -35,6 +37,7 @@ GRACE = 0.5
 #: Exit status of an interrupted run (128 + SIGINT, the shell's convention).
 EXIT_INTERRUPTED = 130
 _POLL = 0.02  # [s]
+_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
 class _Interrupted(Exception):
@@ -64,10 +67,12 @@ def _child(work: Callable[[], int]) -> None:
     try:
 
         def once(signum: int, frame: FrameType | None) -> None:
-            signal.signal(signal.SIGINT, signal.SIG_IGN)  # the terminal's and the parent's
+            for sig in _STOP_SIGNALS:  # the terminal's and the parent's
+                signal.signal(sig, signal.SIG_IGN)
             raise KeyboardInterrupt
 
-        signal.signal(signal.SIGINT, once)
+        for sig in _STOP_SIGNALS:
+            signal.signal(sig, once)
         code = work()
     except BaseException:  # work() maps every error to a status; anything left is a bug
         import traceback
@@ -100,14 +105,15 @@ def run_supervised(work: Callable[[], int], folder: OutputFolder, log_name: str)
     def interrupted(signum: int, frame: FrameType | None) -> None:
         raise _Interrupted
 
-    previous = signal.signal(signal.SIGINT, interrupted)
+    previous = {sig: signal.signal(sig, interrupted) for sig in _STOP_SIGNALS}
     try:
         try:
             _, status = os.waitpid(pid, 0)
             return os.waitstatus_to_exitcode(status)
         except _Interrupted:
             pass
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        for sig in _STOP_SIGNALS:
+            signal.signal(sig, signal.SIG_IGN)
         with contextlib.suppress(ProcessLookupError):
             os.kill(pid, signal.SIGINT)  # ignored by the child when the terminal sent it too
         deadline = time.monotonic() + GRACE
@@ -122,7 +128,8 @@ def run_supervised(work: Callable[[], int], folder: OutputFolder, log_name: str)
         _report_kill(folder, log_name)
         return EXIT_INTERRUPTED
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def _report_kill(folder: OutputFolder, log_name: str) -> None:

@@ -77,6 +77,16 @@ def test_default_campaign_compares_the_three_strategies_on_exo12() -> None:
             ":4: timing.step:",
             "expected a number > 0, got 0",
         ),
+        (
+            "strategies:\n  - {strategy: wbc_qp}\nsweep:\n  step: 0.2\n  upper: 0.1\n",
+            ":5: sweep.upper:",
+            "upper 0.1 is below step 0.2",
+        ),
+        (
+            "strategies:\n  - {strategy: wbc_qp}\nsearch: bisect\n",
+            ":3: search:",
+            "allowed: bisection, sweep",
+        ),
     ],
 )
 def test_bad_campaign_is_one_located_line_exit_2(

@@ -16,10 +16,11 @@ from typing import Any
 import numpy as np
 
 from wbc.campaign.bisection import Chain
-from wbc.campaign.engine import ChainKey, EngineStats, Progress, run_chains
+from wbc.campaign.engine import ChainKey, EngineStats, Progress, Search, run_chains
 from wbc.campaign.lip_limit import capture_region, lip_problem
 from wbc.campaign.spec import RunSpec, build_spec, direction_angle
 from wbc.campaign.store import ResultStore
+from wbc.campaign.sweep import Sweep, stood_after_a_fall
 from wbc.config.campaign import Campaign, Condition
 from wbc.config.scenario import load_scenario
 from wbc.model.robot import load_robot
@@ -87,6 +88,15 @@ def area_ratio(radii: np.ndarray, reference: np.ndarray) -> float:
     return float(np.dot(radii, np.roll(radii, -1)) / np.dot(reference, np.roll(reference, -1)))
 
 
+def _search(campaign: Campaign, lip_limit: float) -> Search:
+    """The search of one direction whose LIP limit is ``lip_limit`` [N s]."""
+    if campaign.search == "sweep":
+        sweep = campaign.sweep
+        return Sweep(sweep.step * lip_limit, sweep.upper * lip_limit, sweep.falls)
+    bis = campaign.bisection
+    return Chain(bis.upper * lip_limit, bis.tolerance, bis.max_runs)
+
+
 def run_campaign(
     campaign: Campaign,
     out: Path,
@@ -111,11 +121,8 @@ def run_campaign(
                 problem = lip_problem(robot, load_scenario(path), duration)
                 cache[(path, duration)] = capture_region(problem, thetas)
             lip[(label, cname)] = cache[(path, duration)]
-    bis = campaign.bisection
     chains = {
-        (label, cname, k): Chain(
-            bis.upper * float(lip[(label, cname)][k]), bis.tolerance, bis.max_runs
-        )
+        (label, cname, k): _search(campaign, float(lip[(label, cname)][k]))
         for label in entries
         for cname in conditions
         for k in range(n)
@@ -151,15 +158,24 @@ def summary_rows(outcome: CampaignOutcome) -> list[dict[str, Any]]:
 
     ``region_fraction``: area of the capture region's polar polygon over the LIP's;
     ``J_min``, ``J_mean``: over the directions [N s]; ``survival``: share of the runs that
-    stood; the tracking, COP, torque, friction and step columns over the runs that stood
+    stood; ``non_monotonic``: directions where a push stood although a smaller one fell (a
+    sweep looks for them; a bisection, which assumes there are none, rarely sees one); the
+    tracking, COP, torque, friction and step columns over the runs that stood
     (a falling robot's numbers say nothing about tracking); tick times over all runs [µs].
     """
     rows = []
     for cname in outcome.conditions:
         for label in outcome.labels:
             region, lip = outcome.regions[(label, cname)], outcome.lip[(label, cname)]
-            runs = [r for s, r in outcome.runs if s.label == label and s.condition == cname]
+            pairs = [(s, r) for s, r in outcome.runs if s.label == label and s.condition == cname]
+            runs = [r for _, r in pairs]
             stood = [r for r in runs if r["stood"]]
+            by_direction: dict[int, list[tuple[float, bool]]] = {}
+            for spec, result in pairs:
+                by_direction.setdefault(spec.direction, []).append(
+                    (spec.impulse, bool(result["stood"]))
+                )
+            non_monotonic = sum(1 for p in by_direction.values() if stood_after_a_fall(p))
 
             def col(name: str, how: str, pool: list[dict[str, Any]] = stood) -> float:
                 return _stat([r[name] for r in pool], how)
@@ -174,6 +190,7 @@ def summary_rows(outcome: CampaignOutcome) -> list[dict[str, Any]]:
                     "J_lip_mean": float(lip.mean()),
                     "runs": len(runs),
                     "survival": len(stood) / len(runs) if runs else math.nan,
+                    "non_monotonic": non_monotonic,
                     "icp_rms": col("icp_rms", "mean"),
                     "icp_peak": col("icp_peak", "max"),
                     "cop_margin_min": col("cop_margin_min", "min"),

@@ -17,13 +17,12 @@ import os
 import sys
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Any, TextIO
+from typing import Any, Protocol, TextIO
 
-from wbc.campaign.bisection import Chain
 from wbc.campaign.run import execute
 from wbc.campaign.spec import RunSpec
 from wbc.campaign.store import ResultStore
@@ -33,6 +32,7 @@ __all__ = [
     "ChainKey",
     "EngineStats",
     "Progress",
+    "Search",
     "dask_executor",
     "process_pool",
     "run_chains",
@@ -40,6 +40,30 @@ __all__ = [
 
 ChainKey = tuple[str, str, int]
 """(strategy label, condition label, direction index)."""
+
+
+class Search(Protocol):
+    """The search of one direction, probe by probe (:class:`~wbc.campaign.bisection.Chain`,
+    :class:`~wbc.campaign.sweep.Sweep`)."""
+
+    probes: list[tuple[float, bool]]
+
+    def next_impulse(self) -> float | None:
+        """The next impulse to run [N s], or None when done."""
+        ...
+
+    def record(self, impulse: float, stood: bool) -> None:
+        """The outcome of the probe at ``impulse``."""
+        ...
+
+    @property
+    def result(self) -> float:
+        """The largest impulse survived below the first fall [N s]."""
+        ...
+
+    def remaining_estimate(self) -> int:
+        """Probes still expected."""
+        ...
 
 
 PARENT_POLL = 0.5
@@ -155,7 +179,7 @@ class EngineStats:
 
 
 def run_chains(
-    chains: dict[ChainKey, Chain],
+    chains: Mapping[ChainKey, Search],
     make_spec: Callable[[ChainKey, float], RunSpec],
     executor: Executor,
     store: ResultStore,

@@ -2,7 +2,8 @@
 
 In the output folder: ``capture_regions.png`` (nominal condition) and
 ``capture_regions_<condition>.png`` (one per robustness axis value): each strategy's region
-(largest survived impulse per direction [N s]) with the ideal LIP's limit as the outer curve;
+(largest survived impulse per direction [N s]) with the ideal LIP's limit as the outer curve,
+and a cross at each push that stood although a smaller one in its direction fell;
 ``table.csv`` (:func:`wbc.campaign.compare.summary_rows`), ``runs.csv`` (every run: its
 configuration and metrics) and ``report.md`` (the plots and the table).
 """
@@ -22,6 +23,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from wbc.campaign.compare import CampaignOutcome, summary_rows
+from wbc.campaign.sweep import stood_after_a_fall
+from wbc.config.campaign import Campaign
 
 __all__ = ["plot_regions", "write_report", "write_runs_csv", "write_table_csv"]
 
@@ -31,6 +34,7 @@ _TABLE_HEADER = (
     ("J_min", "J min [N s]", "{:.1f}"),
     ("J_mean", "J mean [N s]", "{:.1f}"),
     ("survival", "runs stood", "{:.0%}"),
+    ("non_monotonic", "stand–fall–stand dirs", "{:d}"),
     ("icp_rms", "ICP err RMS [cm]", "cm"),
     ("icp_peak", "ICP err peak [cm]", "cm"),
     ("cop_margin_min", "COP margin min [mm]", "mm"),
@@ -66,7 +70,18 @@ def plot_regions(outcome: CampaignOutcome, condition: str, path: Path) -> Path:
     ax.plot(theta, np.append(lip, lip[0]), "k--", lw=1.5, label="ideal LIP (one step)")
     for label in outcome.labels:
         region = outcome.regions[(label, condition)]
-        ax.plot(theta, np.append(region, region[0]), "o-", ms=3, label=label)
+        (line,) = ax.plot(theta, np.append(region, region[0]), "o-", ms=3, label=label)
+        probes: dict[int, list[tuple[float, bool]]] = {}
+        for spec, result in outcome.runs:
+            if spec.label == label and spec.condition == condition:
+                probes.setdefault(spec.direction, []).append((spec.impulse, bool(result["stood"])))
+        odd = [
+            (outcome.thetas[k], impulse)
+            for k, pairs in probes.items()
+            for impulse in stood_after_a_fall(pairs)
+        ]
+        if odd:  # pushes that stood above a fall: survival not monotonic there
+            ax.plot(*zip(*odd, strict=True), "x", ms=7, color=line.get_color())
     ax.set_title(f"{outcome.campaign.name}: largest survived impulse [N s]\n{condition}")
     ax.set_theta_zero_location("N")  # forward (+x) up
     ax.legend(loc="lower left", bbox_to_anchor=(-0.1, -0.12), fontsize=8)
@@ -140,6 +155,18 @@ def _timing_note(outcome: CampaignOutcome, condition: str, timing: str) -> str:
     )
 
 
+def _search_text(campaign: Campaign) -> str:
+    """How the campaign searched, in words."""
+    if campaign.search == "sweep":
+        sweep = campaign.sweep
+        return (
+            f"by a sweep in steps of {sweep.step:.0%} of the LIP limit up to {sweep.upper:.0%} "
+            f"of it (or {sweep.falls} falls in a row), which also shows whether survival is "
+            "monotonic in the impulse"
+        )
+    return f"by bisection to {campaign.bisection.tolerance:.0%}"
+
+
 def write_report(outcome: CampaignOutcome, out: Path, wall: float | None = None) -> list[Path]:
     """Plots, ``table.csv``, ``runs.csv`` and ``report.md`` in ``out``; the paths written."""
     rows = summary_rows(outcome)
@@ -151,8 +178,8 @@ def write_report(outcome: CampaignOutcome, out: Path, wall: float | None = None)
         "",
         f"{len(outcome.labels)} strategies × {c.directions} directions, one push of "
         f"{push.duration:g} s on `{push.body}` at t = {push.start:g} s; in each direction the "
-        f"largest impulse survived (back at rest within {c.recovery:g} s), by bisection to "
-        f"{c.bisection.tolerance:.0%}. The dashed curve is the ideal linear inverted pendulum's "
+        f"largest impulse survived (back at rest within {c.recovery:g} s), {_search_text(c)}. "
+        "The dashed curve is the ideal linear inverted pendulum's "
         "limit (same robot, stance and push duration; COP inside the soles; one step within "
         "the step planner's box and minimum step time); *region / LIP* is the area of each "
         "strategy's region over the LIP's. Tracking, COP, torque, friction and step columns "

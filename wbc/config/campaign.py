@@ -59,6 +59,7 @@ __all__ = [
     "OutcomeConfig",
     "PushTiming",
     "StrategyEntry",
+    "SweepConfig",
     "TimingConfig",
     "load_campaign",
 ]
@@ -165,6 +166,32 @@ class BisectionConfig(Record):
     tolerance: Fraction = 0.05
     upper: PositiveFloat = 1.0
     max_runs: PositiveInt = 12
+
+
+class SweepConfig(Record):
+    """Search by sweep (``search: sweep``): impulses :math:`J_i = i \\cdot` ``step`` ·
+    J_LIP(θ), i = 1, 2, ..., up to ``upper`` · J_LIP(θ), stopped after ``falls`` falls in a
+    row (:mod:`wbc.campaign.sweep`). Slower than bisection; it shows whether survival is
+    monotonic in the impulse (no stand–fall–stand).
+
+    Attributes:
+        step: impulse step, as a fraction of the LIP limit (0 < s <= 1).
+        upper: last impulse, as a fraction of the LIP limit (>= step).
+        falls: falls in a row that end the sweep (>= 1).
+    """
+
+    step: Fraction = 0.05
+    upper: PositiveFloat = 1.0
+    falls: PositiveInt = 3
+
+    @model_validator(mode="after")
+    def _upper_above_step(self) -> SweepConfig:
+        """At least one impulse."""
+        if self.upper < self.step:
+            raise config_value_error(
+                f"upper {self.upper:g} is below step {self.step:g}", key_path=("upper",)
+            )
+        return self
 
 
 class OutcomeConfig(Record):
@@ -280,7 +307,10 @@ class Campaign(Record):
         timing: the primer push of the ``push_timing`` axis.
         recovery: time after the push's end the robot has to come to rest [s].
         outcome: how a run ends (stood, fell).
-        bisection: the search of the largest survived impulse.
+        search: how the largest survived impulse is searched: ``bisection`` (fast, assumes
+            survival monotonic in the impulse) or ``sweep`` (a grid: checks it).
+        bisection: the bisection's parameters.
+        sweep: the sweep's parameters.
         condition: the nominal condition (every axis at its nominal value).
         axes: the robustness axes.
         seed: seed of the measurement noise (each run's own generator is seeded by it and
@@ -298,7 +328,9 @@ class Campaign(Record):
     timing: TimingConfig = Field(default_factory=TimingConfig)
     recovery: PositiveFloat = 2.0
     outcome: OutcomeConfig = Field(default_factory=OutcomeConfig)
+    search: Literal["bisection", "sweep"] = "bisection"
     bisection: BisectionConfig = Field(default_factory=BisectionConfig)
+    sweep: SweepConfig = Field(default_factory=SweepConfig)
     condition: Condition = Field(default_factory=Condition)
     axes: Axes = Field(default_factory=Axes)
     seed: NonNegativeInt = 0

@@ -14,6 +14,7 @@ dynamics and Minkowski sums of the support polygons. Here instead:
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from pathlib import Path
@@ -198,3 +199,107 @@ def test_region_is_symmetric_in_a_mirrored_stance() -> None:
     thetas = np.linspace(0, 2 * np.pi, 16, endpoint=False)
     region = capture_region(problem, thetas)
     np.testing.assert_allclose(region[1:], region[1:][::-1], rtol=1e-6)
+
+
+# --- two steps ---------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def coarse(problem: LipProblem) -> LipProblem:
+    """The same problem on a coarser lift-off grid (0.05 s), to keep the LPs few."""
+    return dataclasses.replace(problem, lift_grid=tuple(0.05 * k for k in range(13)))
+
+
+def _two_step_times(problem: LipProblem, t_lift: float) -> tuple[float, float]:
+    t_1 = max(t_lift + problem.swing_duration, problem.t_s)
+    return t_1, max(t_1 + max(problem.swing_duration, problem.t_s), problem.push_duration)
+
+
+def _two_step_witness(problem: LipProblem, k: int, t_lift: float, impulse: float, u: np.ndarray):
+    """LP: ICP(t_2) = a ξ0 + b1 p1 + b2 p2 + b3 p3 + g J u with p1 ∈ SP, p2 ∈ S_k, p3 = s3 + δ
+    (s3 ∈ S_k, δ ∈ B_k: the landed sole), equal to s + δ + y (s ∈ S_k, y ∈ hull({0} ∪ B_j)).
+    Returns (p1, p2, p3, δ, δ2) or None; coefficients from the integrated unit responses."""
+    t_1, t_2 = _two_step_times(problem, t_lift)
+    e, zero = np.array([1.0, 0.0]), np.zeros(2)
+
+    def seg(p1, p2, p3):
+        return [(0.0, p1), (t_lift, p2), (t_1, p3)]
+
+    a = _integrate(problem, e, seg(zero, zero, zero), t_2, zero)[0]
+    b1 = _integrate(problem, zero, seg(e, zero, zero), t_2, zero)[0]
+    b2 = _integrate(problem, zero, seg(zero, e, zero), t_2, zero)[0]
+    b3 = _integrate(problem, zero, seg(zero, zero, e), t_2, zero)[0]
+    g = _integrate(problem, zero, seg(zero, zero, zero), t_2, e / problem.push_duration)[0]
+    sp = problem.support_polygon.vertices
+    sole = problem.soles[k].vertices
+    box, box_next = problem.step_box(k).vertices, problem.step_box(1 - k).vertices
+    blocks = [(b1, sp), (b2, sole), (b3, sole), (b3 - 1.0, box), (-1.0, sole), (-1.0, box_next)]
+    A = np.hstack([(c * v).T for c, v in blocks])
+    n = A.shape[1]
+    sizes = [len(v) for _, v in blocks]
+    starts = np.cumsum([0, *sizes])
+    rows_eq, rhs_eq = [A], [-(a * problem.icp0 + g * impulse * u)]
+    for i in range(5):  # every weight set but the last sums to 1
+        row = np.zeros(n)
+        row[starts[i] : starts[i + 1]] = 1.0
+        rows_eq.append(row[None, :])
+        rhs_eq.append(np.array([1.0]))
+    last = np.zeros(n)
+    last[starts[5] :] = 1.0
+    res = linprog(
+        np.zeros(n),
+        A_ub=last[None, :],
+        b_ub=[1.0],
+        A_eq=np.vstack(rows_eq),
+        b_eq=np.concatenate(rhs_eq),
+        bounds=(0, None),
+        method="highs",
+    )
+    if res.status != 0:
+        return None
+    x = res.x
+    part = [x[starts[i] : starts[i + 1]] @ v for i, (_, v) in enumerate(blocks[:5])]
+    p1, p2, s3, delta, _ = part
+    weights = x[starts[5] :]
+    delta2 = weights @ box_next / max(weights.sum(), 1e-12)
+    return p1, p2, s3 + delta, delta, delta2
+
+
+@pytest.mark.parametrize("theta", [0.0, math.pi / 8, 1.125 * math.pi])
+def test_two_step_limit_against_integration(coarse: LipProblem, theta: float) -> None:
+    """Where two steps reach farther than one: at 1.02 J_2 no two-step LP (any support foot,
+    lift-off time) is feasible, nor in place or one step; at 0.98 J_2 one is, and its COPs and
+    landing offsets integrated with ``solve_ivp`` put the ICP inside the final polygon."""
+    u = np.array([math.cos(theta), math.sin(theta)])
+    one = capture_impulse(coarse, theta, coarse.cases(1))
+    two = capture_impulse(coarse, theta, coarse.cases(2))
+    assert two > 1.03 * one  # these directions gain from a second step
+    earliest = max(0.0, coarse.t_s - coarse.swing_duration)
+    lifts = [earliest + extra for extra in coarse.lift_grid]
+    for k in (0, 1):
+        for t_lift in lifts:
+            assert _two_step_witness(coarse, k, t_lift, 1.02 * two, u) is None, (k, t_lift)
+    assert capture_impulse(coarse, theta, coarse.cases(1)) < 1.02 * two
+    force = 0.98 * two * u / coarse.push_duration
+    for k in (0, 1):
+        for t_lift in lifts:
+            witness = _two_step_witness(coarse, k, t_lift, 0.98 * two, u)
+            if witness is None:
+                continue
+            p1, p2, p3, delta, delta2 = witness
+            t_1, t_2 = _two_step_times(coarse, t_lift)
+            icp = _integrate(coarse, coarse.icp0, [(0.0, p1), (t_lift, p2), (t_1, p3)], t_2, force)
+            landed = coarse.soles[k].vertices + delta
+            final = ConvexPolygon.hull(np.vstack([landed, landed + delta2]))
+            assert final.signed_distance(icp) >= -1e-6
+            assert ConvexPolygon(landed).signed_distance(p3) >= -1e-9  # COP in the landed sole
+            return
+    pytest.fail(f"no two-step capture found at 0.98 of the limit {two:.1f} N s")
+
+
+def test_two_steps_never_reach_less_than_one() -> None:
+    robot = load_robot("exo12")
+    problem = lip_problem(robot, load_scenario(TASKS / "exo12_alpha_split.yaml"), 0.1)
+    thetas = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    one, two = capture_region(problem, thetas, 1), capture_region(problem, thetas, 2)
+    assert np.all(two >= one - 1e-9)

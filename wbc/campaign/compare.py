@@ -46,6 +46,7 @@ class CampaignOutcome:
         campaign: the campaign.
         thetas: push directions [rad] (n,).
         lip: per (strategy label, condition label), the LIP limit per direction [N s] (n,).
+        lip2: ... the LIP limit with up to two steps [N s] (n,).
         regions: per (strategy label, condition label), the largest survived impulse [N s] (n,).
         runs: every run of this configuration: (spec, result).
         stats: runs executed now and reused from the store.
@@ -54,6 +55,7 @@ class CampaignOutcome:
     campaign: Campaign
     thetas: np.ndarray
     lip: dict[tuple[str, str], np.ndarray]
+    lip2: dict[tuple[str, str], np.ndarray]
     regions: dict[tuple[str, str], np.ndarray]
     runs: list[tuple[RunSpec, dict[str, Any]]]
     stats: EngineStats
@@ -112,15 +114,19 @@ def run_campaign(
     conditions = {c.label(campaign.condition): c for c in campaign.conditions()}
     entries = {e.label: e for e in campaign.strategies}
     lip: dict[tuple[str, str], np.ndarray] = {}
-    cache: dict[tuple[Path, float], np.ndarray] = {}
+    lip2: dict[tuple[str, str], np.ndarray] = {}
+    cache: dict[tuple[Path, float], tuple[np.ndarray, np.ndarray]] = {}
     for label, entry in entries.items():
         path = campaign.preset_path(entry)
         for cname, condition in conditions.items():
             duration = condition.push_duration or campaign.push.duration
             if (path, duration) not in cache:
                 problem = lip_problem(robot, load_scenario(path), duration)
-                cache[(path, duration)] = capture_region(problem, thetas)
-            lip[(label, cname)] = cache[(path, duration)]
+                cache[(path, duration)] = (
+                    capture_region(problem, thetas, 1),
+                    capture_region(problem, thetas, 2),
+                )
+            lip[(label, cname)], lip2[(label, cname)] = cache[(path, duration)]
     chains = {
         (label, cname, k): _search(campaign, float(lip[(label, cname)][k]))
         for label in entries
@@ -143,7 +149,7 @@ def run_campaign(
     }
     runs = [(spec, store.results[spec.key]) for spec in specs.values()]
     runs.sort(key=lambda r: (r[0].label, r[0].condition, r[0].direction, r[0].impulse))
-    return CampaignOutcome(campaign, thetas, lip, regions, runs, stats)
+    return CampaignOutcome(campaign, thetas, lip, lip2, regions, runs, stats)
 
 
 def _stat(values: list[float], how: str) -> float:
@@ -156,7 +162,8 @@ def _stat(values: list[float], how: str) -> float:
 def summary_rows(outcome: CampaignOutcome) -> list[dict[str, Any]]:
     """One row per (condition, strategy): capture region and the runs' metrics.
 
-    ``region_fraction``: area of the capture region's polar polygon over the LIP's;
+    ``region_fraction``: area of the capture region's polar polygon over the LIP's (one step);
+    ``region_fraction_2``: ... over the LIP's with up to two steps;
     ``J_min``, ``J_mean``: over the directions [N s]; ``survival``: share of the runs that
     stood; ``non_monotonic``: directions where a push stood although a smaller one fell (a
     sweep looks for them; a bisection, which assumes there are none, rarely sees one); the
@@ -185,6 +192,7 @@ def summary_rows(outcome: CampaignOutcome) -> list[dict[str, Any]]:
                     "condition": cname,
                     "strategy": label,
                     "region_fraction": area_ratio(region, lip),
+                    "region_fraction_2": area_ratio(region, outcome.lip2[(label, cname)]),
                     "J_min": float(region.min()),
                     "J_mean": float(region.mean()),
                     "J_lip_mean": float(lip.mean()),

@@ -33,8 +33,23 @@ push is over (the COP can then be held on it). With the controller's own limits:
 
   (Minkowski sums of convex polygons), maximised over k and a grid of :math:`t_l`.
 
+* **two steps** (``steps=2``): the first as above up to its touchdown :math:`t_1` (on offset
+  δ ∈ :math:`B_k`, no capture asked then), the second lifted at once, the COP in the landed
+  sole :math:`S_k + \\delta` until its touchdown :math:`t_2 = t_1 + \\max(t_{swing}, t_s)`
+  (each step with the same minimum times), :math:`t_2 \\ge T`, landing at δ₂ in the box of
+  the new support, :math:`B_j`. The final SP is :math:`S_k + \\delta + [0, \\delta_2]`, and,
+  since δ enters linearly through the final polygon and the COP in the landed sole,
+
+  .. math:: J \\kappa_2 u \\in (1 + c_2 + c_3) S_k \\oplus c_1 SP \\oplus (1 + c_3) B_k \\oplus
+     \\mathrm{hull}(\\{0\\} \\cup B_j) - e^{\\omega t_2}\\xi_0
+
+  with :math:`c_1 = e^{\\omega t_2} - e^{\\omega(t_2 - t_l)}`, :math:`c_2 = e^{\\omega(t_2 -
+  t_l)} - e^{\\omega(t_2 - t_1)}`, :math:`c_3 = e^{\\omega(t_2 - t_1)} - 1`. No double support
+  between the steps (a lower bound of the ideal's two-step set).
+
 The limit :math:`J_{LIP}(\\theta)` is the largest J of the interval of captured impulses that
-starts at 0 (the union of the in-place and one-step sets along the ray).
+starts at 0 (the union of the in-place and one-step sets along the ray; with ``steps=2`` the
+two-step sets too).
 """
 
 from __future__ import annotations
@@ -66,14 +81,16 @@ __all__ = [
 
 @dataclass(frozen=True)
 class StepCase:
-    """One way to recover: in place (``support`` None) or one step on ``support``.
+    """One way to recover: in place (``support`` None), or one or two steps, the first on
+    ``support``.
 
     Attributes:
-        support: support foot (0 left, 1 right), or None for in place.
+        support: support foot of the first step (0 left, 1 right), or None for in place.
         t_lift: lift-off time after the push's start [s] (in place: 0).
         t_end: time the ICP must be inside the (new) support polygon [s].
         polygon: the set Q of :math:`J\\kappa u` that are captured [m].
         kappa: ICP displacement per impulse, κ [m/(N s)].
+        steps: steps taken (0, 1 or 2).
     """
 
     support: int | None
@@ -81,6 +98,7 @@ class StepCase:
     t_end: float
     polygon: ConvexPolygon
     kappa: float
+    steps: int = 1
 
 
 @dataclass(frozen=True)
@@ -134,31 +152,52 @@ class LipProblem:
         reach = ConvexPolygon.hull(np.vstack([[0.0, 0.0], self.step_box(support).vertices]))
         return minkowski(self.soles[support], reach)
 
-    def cases(self) -> list[StepCase]:
-        """The in-place case and every (support foot, lift-off time) one-step case."""
+    def cases(self, steps: int = 1) -> list[StepCase]:
+        """The in-place case and every (support foot, lift-off time) case of one step, and of
+        two steps when ``steps`` is 2."""
+        if steps not in (1, 2):
+            raise ValueError(f"steps must be 1 or 2, got {steps}")
         w, m, T = self.omega, self.mass, self.push_duration
         sp = self.support_polygon
         grow = math.exp(w * T)
+        per_impulse = (grow - 1.0) / (T * m * w * w)
         in_place = StepCase(
-            None,
-            0.0,
-            T,
-            ConvexPolygon(grow * (sp.vertices - self.icp0)),
-            (grow - 1.0) / (T * m * w * w),
+            None, 0.0, T, ConvexPolygon(grow * (sp.vertices - self.icp0)), per_impulse, 0
         )
         out = [in_place]
         earliest = max(0.0, self.t_s - self.swing_duration)
+        second = max(self.swing_duration, self.t_s)
         for support in (0, 1):
             region = self.step_region(support)
+            reach_next = ConvexPolygon.hull(
+                np.vstack([[0.0, 0.0], self.step_box(1 - support).vertices])
+            )
             for extra in self.lift_grid:
                 t_lift = earliest + extra
                 t_end = max(t_lift + self.swing_duration, self.t_s, T)
                 c1 = math.exp(w * t_end) - math.exp(w * (t_end - t_lift))
                 c2 = math.exp(w * (t_end - t_lift)) - 1.0
                 q = minkowski(minkowski(region, scale(sp, c1)), scale(self.soles[support], c2))
-                kappa = (grow - 1.0) / (T * m * w * w) * math.exp(w * (t_end - T))
+                kappa = per_impulse * math.exp(w * (t_end - T))
                 shifted = ConvexPolygon(q.vertices - math.exp(w * t_end) * self.icp0)
-                out.append(StepCase(support, t_lift, t_end, shifted, kappa))
+                out.append(StepCase(support, t_lift, t_end, shifted, kappa, 1))
+                if steps == 1:
+                    continue
+                t_1 = max(t_lift + self.swing_duration, self.t_s)
+                t_2 = max(t_1 + second, T)
+                c1 = math.exp(w * t_2) - math.exp(w * (t_2 - t_lift))
+                c2 = math.exp(w * (t_2 - t_lift)) - math.exp(w * (t_2 - t_1))
+                c3 = math.exp(w * (t_2 - t_1)) - 1.0
+                q = minkowski(
+                    minkowski(scale(self.soles[support], 1.0 + c2 + c3), scale(sp, c1)),
+                    minkowski(scale(self.step_box(support), 1.0 + c3), reach_next),
+                )
+                shifted = ConvexPolygon(q.vertices - math.exp(w * t_2) * self.icp0)
+                out.append(
+                    StepCase(
+                        support, t_lift, t_2, shifted, per_impulse * math.exp(w * (t_2 - T)), 2
+                    )
+                )
         return out
 
 
@@ -196,7 +235,8 @@ def capture_impulse(
     problem: LipProblem, theta: float, cases: list[StepCase] | None = None
 ) -> float:
     """:math:`J_{LIP}(\\theta)` [N s]: the largest impulse in direction θ (0: +x, π/2: +y)
-    such that every smaller one is captured, in place or with one step."""
+    such that every smaller one is captured by one of ``cases`` (default: in place or with one
+    step, :meth:`LipProblem.cases`)."""
     u = np.array([math.cos(theta), math.sin(theta)])
     intervals = []
     for case in cases if cases is not None else problem.cases():
@@ -211,9 +251,10 @@ def capture_impulse(
     return reach
 
 
-def capture_region(problem: LipProblem, thetas: np.ndarray) -> np.ndarray:
-    """:math:`J_{LIP}` [N s] at every direction of ``thetas`` [rad]."""
-    cases = problem.cases()
+def capture_region(problem: LipProblem, thetas: np.ndarray, steps: int = 1) -> np.ndarray:
+    """:math:`J_{LIP}` [N s] at every direction of ``thetas`` [rad], with at most ``steps``
+    steps (1 or 2)."""
+    cases = problem.cases(steps)
     return np.array([capture_impulse(problem, float(t), cases) for t in thetas])
 
 

@@ -2,7 +2,8 @@
 
 In the output folder: ``capture_regions.png`` (nominal condition) and
 ``capture_regions_<condition>.png`` (one per robustness axis value): each strategy's region
-(largest survived impulse per direction [N s]) with the ideal LIP's limit as the outer curve,
+(largest survived impulse per direction [N s]) with the ideal LIP's limits (one step: dashed,
+two steps: dotted) as the outer curves,
 and a cross at each push that stood although a smaller one in its direction fell;
 ``table.csv`` (:func:`wbc.campaign.compare.summary_rows`), ``runs.csv`` (every run: its
 configuration and metrics) and ``report.md`` (the plots and the table).
@@ -31,6 +32,7 @@ __all__ = ["plot_regions", "write_report", "write_runs_csv", "write_table_csv"]
 _TABLE_HEADER = (
     ("strategy", "strategy", "{}"),
     ("region_fraction", "region / LIP", "{:.0%}"),
+    ("region_fraction_2", "region / LIP 2 steps", "{:.0%}"),
     ("J_min", "J min [N s]", "{:.1f}"),
     ("J_mean", "J mean [N s]", "{:.1f}"),
     ("survival", "runs stood", "{:.0%}"),
@@ -68,6 +70,8 @@ def plot_regions(outcome: CampaignOutcome, condition: str, path: Path) -> Path:
     first = outcome.labels[0]
     lip = outcome.lip[(first, condition)]
     ax.plot(theta, np.append(lip, lip[0]), "k--", lw=1.5, label="ideal LIP (one step)")
+    lip2 = outcome.lip2[(first, condition)]
+    ax.plot(theta, np.append(lip2, lip2[0]), "k:", lw=1.2, label="ideal LIP (two steps)")
     for label in outcome.labels:
         region = outcome.regions[(label, condition)]
         (line,) = ax.plot(theta, np.append(region, region[0]), "o-", ms=3, label=label)
@@ -181,9 +185,10 @@ def write_report(outcome: CampaignOutcome, out: Path, wall: float | None = None)
         f"largest impulse survived (back at rest within {c.recovery:g} s), {_search_text(c)}. "
         "The dashed curve is the ideal linear inverted pendulum's "
         "limit (same robot, stance and push duration; COP inside the soles; one step within "
-        "the step planner's box and minimum step time); *region / LIP* is the area of each "
-        "strategy's region over the LIP's. Tracking, COP, torque, friction and step columns "
-        "are over the runs that stood; the tick time over all runs.",
+        "the step planner's box and minimum step time), the dotted one the same with up to "
+        "two steps; *region / LIP* is the area of each strategy's region over the LIP's "
+        "(one step; *2 steps*: over the two-step one). Tracking, COP, torque, friction and "
+        "step columns are over the runs that stood; the tick time over all runs.",
         "",
         f"Runs: {len(outcome.runs)} ({outcome.stats.executed} run now, "
         f"{outcome.stats.reused} reused from an earlier start)"

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wbc.balance.swing import SwingTrajectory
+from wbc.balance.swing import RetargetedSwing, SwingTrajectory, quintic_to_rest
 
 TRAJS = [
     SwingTrajectory(np.array([0.0, -0.1, 0.0]), np.array([0.3, -0.12, 0.0]), 1.5, 0.6, 0.05),
@@ -67,3 +67,53 @@ def test_apex_and_straight_line_xy(traj: SwingTrajectory) -> None:
         for s in np.linspace(0, 1, 101)
     ]
     assert int(np.argmax(zs)) == 50 and max(zs) == pytest.approx(traj.height, abs=1e-15)
+
+
+# --- retargeted swing ----------------------------------------------------------------------------
+
+
+def _numeric_derivative(f, t: float, h: float = 1e-6) -> np.ndarray:
+    return (f(t + h) - f(t - h)) / (2 * h)
+
+
+def test_quintic_to_rest_meets_its_boundary_conditions() -> None:
+    p0, v0, a0, p1, T = (
+        np.array([0.1, -0.2]),
+        np.array([0.5, 0.3]),
+        np.array([-2.0, 4.0]),
+        (np.array([0.4, 0.1])),
+        0.23,
+    )
+    c = quintic_to_rest(p0, v0, a0, p1, T)
+
+    def p(t: float) -> np.ndarray:
+        return sum(c[k] * t**k for k in range(6))
+
+    np.testing.assert_allclose(p(0.0), p0, atol=1e-12)
+    np.testing.assert_allclose(p(T), p1, atol=1e-12)
+    np.testing.assert_allclose(_numeric_derivative(p, 0.0), v0, atol=1e-6)
+    np.testing.assert_allclose(_numeric_derivative(p, T), 0.0, atol=1e-6)
+    dp = lambda t: _numeric_derivative(p, t, 1e-5)  # noqa: E731
+    np.testing.assert_allclose(_numeric_derivative(dp, 0.0, 1e-4), a0, atol=1e-4)
+    np.testing.assert_allclose(_numeric_derivative(dp, T, 1e-4), 0.0, atol=1e-4)
+
+
+def test_retargeted_swing_is_continuous_and_lands_at_the_new_point_and_time() -> None:
+    swing = SwingTrajectory(np.array([0.0, -0.1, 0.0]), np.array([0.3, -0.1, 0.0]), 1.0, 0.35, 0.05)
+    t_switch = 1.12
+    moved = RetargetedSwing.of(swing, t_switch, np.array([0.38, -0.16]), 1.30)
+    before, after = swing.sample(t_switch), moved.sample(t_switch)
+    np.testing.assert_allclose(after[0], before[0], atol=1e-12)  # position
+    np.testing.assert_allclose(after[1][:2], before[1][:2], atol=1e-12)  # horizontal velocity
+    np.testing.assert_allclose(after[2][:2], before[2][:2], atol=1e-9)  # ... acceleration
+    end = moved.sample(1.30)
+    np.testing.assert_allclose(end[0], [0.38, -0.16, 0.0], atol=1e-12)
+    assert moved.phase(1.30) == 1.0 and moved.duration == pytest.approx(0.30)
+    # its velocities are the derivatives of its positions (horizontal and vertical)
+    for t in (1.15, 1.2, 1.27):
+        pos = lambda x: moved.sample(x)[0]  # noqa: E731
+        np.testing.assert_allclose(_numeric_derivative(pos, t), moved.sample(t)[1], atol=1e-6)
+    # retargeting again from the retargeted swing keeps continuity
+    again = RetargetedSwing.of(moved, 1.2, np.array([0.36, -0.2]), 1.28)
+    np.testing.assert_allclose(again.sample(1.2)[0], moved.sample(1.2)[0], atol=1e-12)
+    np.testing.assert_allclose(again.sample(1.28)[0][:2], [0.36, -0.2], atol=1e-12)

@@ -31,7 +31,7 @@ def _random_state(robot: Robot, rng: np.random.Generator) -> tuple[np.ndarray, n
     upper = model.upperPositionLimit.copy()
     lower[:3], upper[:3] = -1.0, 1.0
     lower[3:7], upper[3:7] = -1.0, 1.0
-    q = pin.randomConfiguration(model, lower, upper)
+    q = rng.uniform(lower, upper)  # the seeded generator, not Pinocchio's own
     q[3:7] = rng.normal(size=4)
     q[3:7] /= np.linalg.norm(q[3:7])
     v = rng.normal(size=model.nv)

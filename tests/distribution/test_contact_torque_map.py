@@ -1,7 +1,8 @@
 """The contact-torque map solves the floating-base dynamics with the feet's accelerations.
 
-Checked at random states (around the standing posture, seeded) of both robots against the equations themselves, rebuilt here from
-the model's M, h, sole Jacobians and drifts: M v̇ + h + D v_j = Sᵀτ + Σ Jᵢᵀwᵢ, Jᵢ v̇ + J̇ᵢv = aᵢ.
+Checked at random states (around the standing posture, seeded) of both robots against the
+equations themselves, rebuilt here from the model's M, h, sole Jacobians and drifts:
+M v̇ + h + D v_j = Sᵀτ + Σ Jᵢᵀwᵢ, Jᵢ v̇ + J̇ᵢv = aᵢ.
 The map solves the normal equations (squared condition number): residuals to 1e-5, not 1e-12.
 """
 

@@ -38,6 +38,15 @@ def clip_box(p: np.ndarray, half: np.ndarray) -> np.ndarray:
     return np.clip(p, -half, half)
 
 
+def realisable_box(p: np.ndarray, alpha0: float) -> np.ndarray:
+    """Nearest point to p of α₀ S₀ ⊕ (1 − α₀) S₁ (eq. 1) for the inner soles
+    [-0.09, 0.09] x [0.06, 0.14] and its mirror: the box x ∈ [-0.09, 0.09],
+    y ∈ [0.2 α₀ − 0.14, 0.2 α₀ − 0.06]."""
+    lo = np.array([-0.09, 0.2 * alpha0 - 0.14])
+    hi = np.array([0.09, 0.2 * alpha0 - 0.06])
+    return np.clip(p, lo, hi)
+
+
 def state_for_icp(
     xi: np.ndarray, com_xy: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -105,7 +114,11 @@ def test_between_sz_and_sp(xi: tuple[float, float], k_icp: float) -> None:
     np.testing.assert_allclose(out.icp_d, icp_d, atol=1e-12)
     cop_raw = xi_v - (k_icp / W0) * (icp_d - xi_v)  # eq. (10)
     np.testing.assert_allclose(out.cop_d_raw, cop_raw, atol=1e-12)
-    np.testing.assert_allclose(out.cop_d, clip_box(cop_raw, INNER_BOX), atol=1e-12)
+    # the first tick applies the law (kept in [alpha_min, 1 - alpha_min]), and the COP is moved
+    # to the nearest point eq. (1) realises with it
+    law = float(np.clip(out.alpha_law[0], 0.1, 0.9))
+    np.testing.assert_allclose(out.alpha, [law, 1.0 - law], atol=1e-12)
+    np.testing.assert_allclose(out.cop_d, realisable_box(cop_raw, law), atol=1e-12)
     check_correction_force(out)
     assert out.plan is None
 
@@ -126,7 +139,9 @@ def test_outside_sp_plan_created_and_held_until_finish_step() -> None:
     assert plan.support == 0 and plan.swing == 1  # the ICP is nearer the left foot
     np.testing.assert_allclose(plan.icp_t0, xi0, atol=1e-14)
     assert np.all(np.abs(plan.cop_t0) <= SP_BOX + 1e-12)  # a COP the feet can realise
-    np.testing.assert_allclose(plan.icp_target, _eq7(xi0, plan.cop_t0, params.t_s), rtol=1e-9)
+    np.testing.assert_allclose(plan.icp_predicted, _eq7(xi0, plan.cop_t0, params.t_s), rtol=1e-9)
+    # the step is clipped: the desired ICP is the centre of the clipped step's polygon
+    np.testing.assert_allclose(plan.icp_target, 0.5 * (plan.step_location + [0.0, 0.1]), atol=1e-14)
     np.testing.assert_allclose(out.icp_d, plan.icp_target, atol=1e-14)
     assert np.all(np.abs(out.cop_d) <= INNER_BOX + 1e-12)
     check_correction_force(out)
@@ -146,7 +161,7 @@ def test_outside_sp_plan_created_and_held_until_finish_step() -> None:
     assert out.case is BalanceCase.OUTSIDE_SP
     assert out.plan is not None and out.plan.t0 == 2.0 and out.plan.support == 1
     np.testing.assert_allclose(
-        out.plan.icp_target, _eq7(xi1, out.plan.cop_t0, params.t_s), rtol=1e-9
+        out.plan.icp_predicted, _eq7(xi1, out.plan.cop_t0, params.t_s), rtol=1e-9
     )
 
 
@@ -159,3 +174,57 @@ def test_no_step_planned_in_single_support() -> None:
     assert out.plan is None
     np.testing.assert_array_equal(out.alpha, [1.0, 0.0])
     assert out.cop_d[1] >= 0.06 - 1e-12  # on the left inner sole
+
+
+def test_applied_alpha_follows_the_law_through_the_rate_limit() -> None:
+    """Ticks of 1 ms with the ICP jumping near the left sole's edge: the applied α₀ moves toward
+    the §4.2 law by exactly ``alpha_rate`` Δt per tick until it meets it, then equals it."""
+    params = BalanceParams()
+    layer = BalanceLayer(MASS, params)
+    run(layer, 0.0, np.zeros(2))  # at rest: α = (0.5, 0.5)
+    xi = np.array([0.085, 0.12])  # outside the SZ, inside the SP, near the left foot
+    dt, previous = 1e-3, 0.5
+    reached = None
+    for k in range(1, 200):
+        out = run(layer, k * dt, xi)
+        target = min(1.0 - params.alpha_min, max(params.alpha_min, out.alpha_law[0]))
+        expected = previous + float(np.clip(target - previous, -params.alpha_rate * dt, params.alpha_rate * dt))
+        assert out.alpha[0] == pytest.approx(expected, abs=1e-12)
+        assert out.alpha.sum() == pytest.approx(1.0, abs=1e-15)
+        if reached is None and abs(out.alpha[0] - target) < 1e-12:
+            reached = k
+        previous = float(out.alpha[0])
+    assert reached is not None and reached > 10  # the limit was active, then the law was met
+    # and the COP is where eq. (1) can put it with the applied α
+    np.testing.assert_allclose(out.cop_d, realisable_box(out.cop_d_raw, out.alpha[0]), atol=1e-12)
+
+
+def test_cop_during_a_step_brings_the_icp_to_the_target_at_touchdown() -> None:
+    """A LIP (eq. 5, integrated at 1 kHz) stepping with the layer in the loop: the push goes on
+    after t0 (an extra ICP drift), and the COP of eq. (10) with the time-to-touchdown gain still
+    brings the ICP to the planned polygon centre at touchdown; the open-loop hold of the COP at
+    t0 (eq. 7 alone) would miss it by the drift's growth."""
+    params = BalanceParams(t_s=0.35)
+    layer = BalanceLayer(MASS, params)
+    out = run(layer, 0.0, np.array([0.09, 0.05]))
+    xi = np.array([0.102, 0.05])
+    out = run(layer, 0.001, xi)
+    plan = out.plan
+    assert plan is not None
+    dt, t, drift = 1e-4, 0.001, np.array([0.0, 0.3])  # push: extra ICP velocity [m/s] for 30 ms
+    xi_open = xi.copy()
+    stance = feet_state((True, False))
+    while t < plan.t_touchdown - 1e-9:
+        com, comd = state_for_icp(xi)
+        out = layer.update(t, com, comd, stance, np.eye(3), np.zeros(3))
+        extra = drift if t < plan.t0 + 0.03 else 0.0
+        # sub-steps of eq. (5) with the tick's COP held
+        for _ in range(10):
+            xi = xi + dt * (W0 * (xi - out.cop_d) + extra)
+            xi_open = xi_open + dt * (W0 * (xi_open - plan.cop_t0) + extra)
+        t += 10 * dt
+    error = float(np.linalg.norm(xi - plan.icp_target))
+    error_open = float(np.linalg.norm(xi_open - plan.icp_predicted))
+    print(f"ICP at touchdown: {error * 1000:.1f} mm from the target (open loop {error_open * 1000:.0f} mm)")
+    assert error < 0.005
+    assert error_open > 10 * error

@@ -2,7 +2,8 @@
 
 The extrapolated ICP is compared with a numerical integration of eq. (5) under the held COP; the
 step with the centre of the next double-support polygon (scipy hull centroid of both soles) and,
-when the ideal step is out of reach, with a brute-force nearest point of the reachable box.
+when the ideal step is out of reach, with a brute-force nearest point of the reachable box; the
+desired ICP is the centroid of the polygon the (clipped) step makes.
 """
 
 from __future__ import annotations
@@ -80,7 +81,8 @@ def test_step_inside_box_centres_next_support_on_target(
     assert plan.support == support and plan.swing == 1 - support
     assert plan.t0 == 0.4
     target = integrate_icp(icp0, cop0, t_s)
-    np.testing.assert_allclose(plan.icp_target, target, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(plan.icp_predicted, target, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(plan.icp_target, target, rtol=1e-10, atol=1e-12)  # not clipped
     np.testing.assert_allclose(plan.step_location, plan.step_ideal, atol=1e-12)  # not clipped
     mid = 0.5 * (plan.step_location + xy[support])
     np.testing.assert_allclose(mid, target, atol=1e-10)
@@ -120,8 +122,11 @@ def test_step_clipped_to_box(
     plan = plan_step(0.0, icp0, cop0, W0, 1.0, xy, yaw, lim)
     sup = plan.support
     target = integrate_icp(icp0, cop0, 1.0)
-    np.testing.assert_allclose(plan.icp_target, target, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(plan.icp_predicted, target, rtol=1e-10, atol=1e-10)
     np.testing.assert_allclose(plan.step_ideal, 2 * target - xy[sup], rtol=1e-10, atol=1e-10)
+    # The desired ICP is the centre of the polygon the clipped step makes (hull of both soles).
+    corners = np.vstack([sole(xy[sup], yaw), sole(plan.step_location, yaw)])
+    np.testing.assert_allclose(plan.icp_target, hull_centroid(corners), atol=1e-10)
     side = 1.0 if plan.swing == 0 else -1.0  # the left foot stands at +y of the right one
     local = R.T @ (plan.step_location - xy[sup])
     assert -lim.max_backward - 1e-12 <= local[0] <= lim.max_forward + 1e-12

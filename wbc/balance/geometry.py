@@ -34,6 +34,7 @@ __all__ = [
     "alpha_interval",
     "compute_support_geometry",
     "inner_soles",
+    "realisable_cop",
 ]
 
 
@@ -110,6 +111,41 @@ def alpha_interval(facets: np.ndarray | None, target: np.ndarray) -> tuple[float
     if lo > hi + 1e-9:
         return None
     return lo, max(lo, hi)
+
+
+def realisable_cop(
+    soles: Sequence[ConvexPolygon],
+    alpha: np.ndarray,
+    target: np.ndarray,
+    facets: np.ndarray | None = None,
+) -> np.ndarray:
+    """The point (2,) [m] nearest ``target`` that eq. (1) can realise with the loads ``alpha``.
+
+    With foot loads :math:`\\alpha_i` and foot COPs :math:`p_i \\in S_i`, eq. (1) reaches the
+    Minkowski sum :math:`R(\\alpha) = \\alpha_0 S_0 \\oplus \\alpha_1 S_1` (the hull of the
+    sums of the scaled vertices); the result is the Euclidean projection of ``target`` onto
+    :math:`R(\\alpha)`. A foot with :math:`\\alpha_i = 0` adds nothing (single support: the
+    loaded sole itself).
+
+    Args:
+        soles: the feet's (inner) sole polygons.
+        alpha: loads (n,), summing to 1.
+        target: the wanted global COP (2,) [m].
+        facets: the double-support (COP, α₀) facets (:func:`alpha_facets`), if known: a target
+            whose interval holds α₀ is returned as is, without building the hull.
+    """
+    target = np.asarray(target, float)
+    loaded = [(float(a), s) for a, s in zip(alpha, soles, strict=True) if a > 1e-12]
+    if facets is not None and len(alpha) == 2:
+        interval = alpha_interval(facets, target)
+        if interval is not None and interval[0] - 1e-12 <= alpha[0] <= interval[1] + 1e-12:
+            return target.copy()
+    if len(loaded) == 1:
+        return loaded[0][1].project(target)
+    points = np.zeros((1, 2))
+    for a, sole in loaded:
+        points = (points[:, None, :] + a * sole.vertices[None, :, :]).reshape(-1, 2)
+    return ConvexPolygon.hull(points).project(target)
 
 
 def compute_support_geometry(

@@ -2,9 +2,29 @@
 
 Input: COM state, feet (centres, corners, which are stance feet). Output
 (:class:`BalanceOutput`): ICP, SP and SZ, the case, the desired ICP (§3.1), the desired COP
-(eq. 10, projected onto the SP), the correction and actuator wrenches (eqs. 12–15), the
-leg-contribution coefficients α (§4) and the step plan (case 3), held from :math:`t_0` until
-the stepping logic reports touchdown (:meth:`BalanceLayer.finish_step`).
+(eq. 10, moved to the nearest point eq. (1) can realise with the applied α), the correction and
+actuator wrenches (eqs. 12–15), the leg-contribution coefficients α (§4) and the step plan
+(case 3), held from :math:`t_0` until the stepping logic reports touchdown
+(:meth:`BalanceLayer.finish_step`).
+
+Order within a tick, and why:
+
+1. ICP, case; in case 3 (double support, no plan yet) the step is planned with eq. (7) from
+   :math:`X_{COP,0}` (``plan_cop``: the support sole's point nearest the ICP, or the COP applied
+   at :math:`t_0`, the previous tick's) and the desired ICP is the centre of the clipped step's
+   polygon (:mod:`wbc.balance.step_planner`).
+2. α: the §4.2 law (kept in [``alpha_min``, 1 − ``alpha_min``]) while no step is planned, full
+   load on the support leg once one is (the weight shift); the applied α moves toward it by at
+   most ``alpha_rate`` Δt per tick from its last applied value. With no step planned it is then
+   kept where eq. (1) can still realise the COP that brings the ICP back at the rate
+   ``alpha_hold_gain`` (the guard; the law alone took that authority away, see
+   :class:`~wbc.config.balance.BalanceParams`). Single support: 1 on the stance leg.
+3. Desired COP: eq. (10); during a step with the time-to-touchdown gain
+   :func:`~wbc.balance.lip.touchdown_gain`, so that eq. (7) holds at touchdown from the ICP
+   measured now (closed loop: a push that goes on after :math:`t_0` is corrected). It is then
+   moved to the nearest point eq. (1) can realise with the applied α
+   (:func:`~wbc.balance.geometry.realisable_cop`), so that the distribution can apply α as
+   it is and the COP together.
 """
 
 from __future__ import annotations
@@ -15,8 +35,8 @@ import numpy as np
 
 from wbc.balance.alpha import alpha_from_beta_gamma, beta, gamma, geometric_alpha
 from wbc.balance.cases import BalanceCase, classify
-from wbc.balance.geometry import GeometryCache, SupportGeometry
-from wbc.balance.lip import cop_for_icp_rate, correction_force, icp, omega0
+from wbc.balance.geometry import GeometryCache, SupportGeometry, alpha_interval, realisable_cop
+from wbc.balance.lip import cop_for_icp_rate, correction_force, icp, omega0, touchdown_gain
 from wbc.balance.polygon import ConvexPolygon
 from wbc.balance.reach import reachable_com_height
 from wbc.balance.step_planner import StepPlan, plan_step
@@ -58,10 +78,14 @@ class BalanceOutput:
         omega0: LIP frequency [1/s].
         com, comd: COM position and velocity (3,).
         icp: current ICP (2,); icp_d: desired ICP (2,).
-        cop_d_raw: eq. (10) before projection (2,); cop_d: projected onto the SP (2,).
+        cop_d_raw: eq. (10) before projection (2,); cop_d: the nearest point of it eq. (1) can
+            realise with ``alpha`` (2,).
         case: the §2.1 case.
         sp, sz: support polygon and stability zone.
-        alpha, beta: leg coefficients (2,); gamma: eq. (18).
+        alpha: the applied leg coefficients (2,) (rate-limited, see the module docstring);
+        alpha_law: the §4.2 law's (or eq. 16's) value this tick (2,), before the rate limit;
+        beta: eq. (17) (2,); gamma: eq. (18).
+        k_icp: the gain of eq. (10) used this tick [1/s] (the time-to-touchdown gain in a step).
         w_corr, w_act: wrenches about the COM (6,).
         plan: the active step plan, or None.
         feet_corners: sole corners used (one (4, 2) array per foot).
@@ -88,6 +112,8 @@ class BalanceOutput:
     w_corr: np.ndarray
     w_act: np.ndarray
     plan: StepPlan | None
+    alpha_law: np.ndarray | None = None
+    k_icp: float = 0.0
     feet_corners: tuple[np.ndarray, ...] = ()
     soles_inner: tuple[ConvexPolygon, ...] = ()
     sp_inner: ConvexPolygon | None = None
@@ -95,7 +121,8 @@ class BalanceOutput:
 
 
 class BalanceLayer:
-    """The ICP layer. Stateful only for the step plan and the held COM height.
+    """The ICP layer. Stateful for the step plan, the held COM height and the last applied α and
+    desired COP.
 
     Args:
         mass: total mass [kg].
@@ -107,6 +134,9 @@ class BalanceLayer:
         self.params = params or BalanceParams()
         self.plan: StepPlan | None = None
         self.z_ref: float | None = None
+        self._alpha_last: np.ndarray | None = None
+        self._cop_last: np.ndarray | None = None
+        self._t_last: float | None = None
         p = self.params
         self.geometry = GeometryCache(p.sz_ratio, p.cop_margin, p.geometry_tolerance)
 
@@ -114,6 +144,9 @@ class BalanceLayer:
         """Forget the step plan; hold ``z_ref`` (or the next COM height seen)."""
         self.plan = None
         self.z_ref = z_ref
+        self._alpha_last = None
+        self._cop_last = None
+        self._t_last = None
         self.geometry.reset()
 
     def finish_step(self) -> None:
@@ -142,27 +175,45 @@ class BalanceLayer:
         double = all(feet.stance)
         if self.plan is None and case is BalanceCase.OUTSIDE_SP and double:
             support = int(np.argmin(np.linalg.norm(feet.centers_xy - xi, axis=1)))
-            # The COP eq. (7) holds during the step: the support sole's point nearest the ICP,
-            # the least divergence a single support allows.
+            # X_COP,0 of eq. (7): the support sole's point nearest the ICP (what the single
+            # support can hold), or the COP applied at t0 (the last tick's), ``plan_cop``.
             cop0 = soles_inner[support].project(xi)
+            if p.plan_cop == "t0" and self._cop_last is not None:
+                cop0 = self._cop_last
             self.plan = plan_step(
                 t, xi, cop0, w0, p.t_s, feet.centers_xy, float(feet.yaw[support]), p.step_limits
             )
+        k_icp = p.k_icp
         if self.plan is not None:
             icp_d = self.plan.icp_target
+            # Eq. (10) with the gain that makes eq. (7) hold at touchdown, from the ICP now.
+            k_icp = touchdown_gain(w0, self.plan.t_touchdown - t, p.k_icp)
         elif case is BalanceCase.OUTSIDE_SZ or case is BalanceCase.OUTSIDE_SP:
             icp_d = sz.project(xi)
         else:
             icp_d = xi.copy()
+        cop_raw = cop_for_icp_rate(xi, icp_d, w0, k_icp)
 
-        cop_raw = cop_for_icp_rate(xi, icp_d, w0, p.k_icp)
-        if self.plan is not None:
-            # During a step the COP stays where eq. (7) assumed it, so that the ICP follows eq. (7)
-            # and reaches ICP(t_s) when the foot lands. (Eq. 10 with K_ICP = 100 would pin the COP
-            # at the support sole's far edge: the ICP then reached ICP(t_s) early and was 0.23 m
-            # past the planned polygon centre at touchdown.)
-            cop_raw = self.plan.cop_t0
-        cop_d = sp_inner.project(cop_raw)
+        f0, f1 = feet.centers_xy
+        b = beta(xi, f0, f1)
+        gam = gamma(xi, f0, f1, sp) if double else 0.0
+        if not double:
+            alpha_law = np.array([1.0, 0.0]) if feet.stance[0] else np.array([0.0, 1.0])
+        elif p.alpha_law == "geometric":
+            alpha_law = geometric_alpha(com[:2], f0, f1)
+        else:
+            alpha_law = alpha_from_beta_gamma(float(b[0]), gam, p.lam, p.alpha_blend)
+        interval = None
+        if double and self.plan is None and p.alpha_hold_gain > 0.0:
+            hold = sp_inner.project(cop_for_icp_rate(xi, icp_d, w0, p.alpha_hold_gain))
+            interval = alpha_interval(geometry.alpha_facets, hold)
+        alpha = self._applied_alpha(t, alpha_law, feet.stance, interval)
+        if double:
+            facets = geometry.alpha_facets
+            cop_d = realisable_cop(soles_inner, alpha, cop_raw, facets)
+        else:
+            cop_d = sp_inner.project(cop_raw)
+        realisable = _RealisableCop(soles_inner, alpha, geometry.alpha_facets if double else None)
         z_hold = self.z_ref
         if feet.hips_world is not None and feet.ankles_world is not None:
             z_reach = reachable_com_height(
@@ -192,17 +243,8 @@ class BalanceLayer:
             p.g,
         )
         if p.trunk_priority and (self.plan is None or not p.icp_priority_in_step):
-            w_act = limit_to_support(w_act, com, sp_inner)
-
-        f0, f1 = feet.centers_xy
-        b = beta(xi, f0, f1)
-        gam = gamma(xi, f0, f1, sp) if double else 0.0
-        if not double:
-            alpha = np.array([1.0, 0.0]) if feet.stance[0] else np.array([0.0, 1.0])
-        elif p.alpha_law == "geometric":
-            alpha = geometric_alpha(com[:2], f0, f1)
-        else:
-            alpha = alpha_from_beta_gamma(float(b[0]), gam, p.lam, p.alpha_blend)
+            w_act = limit_to_support(w_act, com, realisable)
+        self._cop_last = cop_d
         return BalanceOutput(
             t=t,
             omega0=w0,
@@ -221,8 +263,66 @@ class BalanceLayer:
             w_corr=w_corr,
             w_act=w_act,
             plan=self.plan,
+            alpha_law=alpha_law,
+            k_icp=k_icp,
             feet_corners=tuple(feet.corners_xy),
             soles_inner=soles_inner,
             sp_inner=sp_inner,
             geometry=geometry,
         )
+
+    def _applied_alpha(
+        self,
+        t: float,
+        alpha_law: np.ndarray,
+        stance: tuple[bool, bool],
+        hold: tuple[float, float] | None = None,
+    ) -> np.ndarray:
+        """α applied this tick (module docstring, step 2), remembered for the next one.
+
+        .. math:: \\alpha_0(t) = \\alpha_0(t - \\Delta t)
+                  + \\operatorname{clip}(\\alpha_0^{*} - \\alpha_0(t - \\Delta t),
+                  -r\\Delta t, r\\Delta t)
+
+        with :math:`\\alpha_0^*` the law kept in [``alpha_min``, 1 − ``alpha_min``] (1 on the
+        support leg once a step is planned) and r = ``alpha_rate`` [1/s] (``alpha_shift_rate``
+        once a step is planned); then, with no step planned, kept in ``hold``: the interval of
+        α₀ where eq. (1) realises the COP of eq. (10) with ``alpha_hold_gain``.
+        """
+        p = self.params
+        if not all(stance):
+            alpha = np.array(alpha_law, float)
+        else:
+            rate = p.alpha_rate
+            if self.plan is not None:
+                target0 = 1.0 if self.plan.support == 0 else 0.0
+                rate = p.alpha_shift_rate
+            else:
+                target0 = min(1.0 - p.alpha_min, max(p.alpha_min, float(alpha_law[0])))
+            last, t_last = self._alpha_last, self._t_last
+            if last is None or t_last is None or t <= t_last:
+                a0 = target0
+            else:
+                step = rate * (t - t_last)
+                a0 = float(last[0]) + min(step, max(-step, target0 - float(last[0])))
+            if hold is not None:  # the COP keeps its hold on the ICP (``alpha_hold_gain``)
+                a0 = min(hold[1], max(hold[0], a0))
+            alpha = np.array([a0, 1.0 - a0])
+        self._alpha_last, self._t_last = alpha, t
+        return alpha
+
+
+class _RealisableCop:
+    """The COPs eq. (1) can realise with the applied α, as the polygon interface
+    :func:`~wbc.balance.wrench.limit_to_support` needs (``contains``, ``project``)."""
+
+    def __init__(
+        self, soles: tuple[ConvexPolygon, ...], alpha: np.ndarray, facets: np.ndarray | None
+    ) -> None:
+        self.soles, self.alpha, self.facets = soles, alpha, facets
+
+    def project(self, point: np.ndarray) -> np.ndarray:
+        return realisable_cop(self.soles, self.alpha, point, self.facets)
+
+    def contains(self, point: np.ndarray) -> bool:
+        return bool(np.allclose(self.project(point), point, atol=1e-9))

@@ -26,6 +26,7 @@ __all__ = [
     "icp",
     "icp_extrapolate",
     "omega0",
+    "touchdown_gain",
 ]
 
 #: Gravitational acceleration [m/s²] (magnitude).
@@ -91,3 +92,29 @@ def correction_force(
     if z_com <= 0.0:
         raise ValueError(f"COM height must be > 0, got {z_com}")
     return (mass * g / z_com) * (np.asarray(com_xy) - np.asarray(cop))
+
+
+def touchdown_gain(w0: float, time_left: float, k_max: float) -> float:
+    """Gain :math:`K_{ICP}` of eq. (10) that brings the ICP to the target at touchdown [1/s].
+
+    With the COP held at :math:`p` for the time :math:`T` left before touchdown, eq. (7) gives
+    :math:`\\xi(T) = (\\xi - p) e^{\\omega_0 T} + p`; asking :math:`\\xi(T) = \\xi^{(d)}` gives
+    :math:`p = \\xi - (\\xi^{(d)} - \\xi)/(e^{\\omega_0 T} - 1)`, which is eq. (10) with
+
+    .. math:: K_{ICP} = \\frac{\\omega_0}{e^{\\omega_0 T} - 1}
+
+    Recomputed every tick from the measured ICP, this closes eq. (7)'s open-loop hold. The gain
+    grows without bound as :math:`T \\to 0`; it is capped at ``k_max`` (the layer's
+    :math:`K_{ICP}`), which it also is once the touchdown time has passed.
+
+    Args:
+        w0: LIP frequency [1/s].
+        time_left: time to the planned touchdown T [s].
+        k_max: largest gain [1/s].
+    """
+    if time_left <= 0.0:
+        return k_max
+    x = w0 * time_left
+    if x > 700.0:  # e^x overflows: the gain is 0 to double precision
+        return 0.0
+    return min(k_max, w0 / math.expm1(x))

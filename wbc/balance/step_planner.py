@@ -10,14 +10,20 @@ For two identical, equally oriented soles that polygon is centrally symmetric ab
 of the sole centres, so the ideal swing-foot centre is
 :math:`X_{step} = 2\\,\\xi(t_s) - X_{support}`.
 
-Choices the paper leaves open, made here:
+Choices, following §3.1 where it speaks:
 
+* :math:`p_0` is given by the layer (``icp.plan_cop``): the COP applied at :math:`t_0` (§3.1's
+  wording) or, the default, the support sole's point nearest the ICP (the COP the single
+  support can hold; measured better, see the README);
 * the support leg is the one nearer the ICP at :math:`t_0` (the paper's push 3: left support);
-* :math:`p_0` is the point of the support sole (inner, see the layer's ``cop_margin``) nearest
-  the ICP: the COP of least divergence in single support, held during the step;
 * the ideal step is clipped to a reachable, collision-free box in the support foot's ground frame:
   forward offset in ``[-max_backward, max_forward]`` and lateral separation, on the swing foot's
-  side, in ``[min_width, max_width]``. The swing foot keeps its yaw.
+  side, in ``[min_width, max_width]``. The swing sole lands parallel to the support sole;
+* the desired ICP during the step (``icp_target``) is the centre of the polygon the *clipped*
+  step makes, :math:`\\xi^{(d)} = (X_{support} + X_{step})/2` (the hull of two equal, parallel
+  soles is symmetric about that point), not eq. (7)'s prediction: when the step had to be
+  clipped, the prediction lies outside the new polygon's stability zone
+  (``icp_predicted`` keeps it);
 * :math:`t_0`, :math:`p_0` and the step stay fixed until touchdown (§3.1).
 """
 
@@ -43,10 +49,13 @@ class StepPlan:
         swing: index of the swing foot.
         icp_t0: ICP at t0 [m] (2,).
         cop_t0: COP held for the extrapolation [m] (2,).
-        icp_target: :math:`\\xi(t_s)`, the desired ICP during the step [m] (2,).
+        icp_predicted: :math:`\\xi(t_s)` of eq. (7) [m] (2,).
+        icp_target: the desired ICP during the step, the centre of the polygon the clipped step
+            makes, :math:`(X_{support} + X_{step})/2` [m] (2,); equal to ``icp_predicted`` when
+            the step was not clipped.
         step_ideal: :math:`2\\xi(t_s) - X_{support}` [m] (2,).
         step_location: the clipped, reachable swing-foot centre [m] (2,).
-        t_touchdown: :math:`t_0 + t_s`, when eq. (7) puts the ICP at ``icp_target`` [s].
+        t_touchdown: :math:`t_0 + t_s`, the planned touchdown time [s].
     """
 
     t0: float
@@ -54,6 +63,7 @@ class StepPlan:
     swing: int
     icp_t0: np.ndarray
     cop_t0: np.ndarray
+    icp_predicted: np.ndarray
     icp_target: np.ndarray
     step_ideal: np.ndarray
     step_location: np.ndarray
@@ -75,7 +85,7 @@ def plan_step(
     Args:
         t0: current time [s].
         icp_t0: ICP (2,) [m].
-        cop_t0: COP held constant (2,) [m].
+        cop_t0: the COP at t0 (2,) [m].
         w0: LIP frequency [1/s].
         t_s: minimal step time [s].
         feet_xy: foot centres (2, 2) [m], index 0 left.
@@ -100,7 +110,8 @@ def plan_step(
         swing=swing,
         icp_t0=np.array(icp_t0, float),
         cop_t0=np.array(cop_t0, float),
-        icp_target=target,
+        icp_predicted=target,
+        icp_target=0.5 * (feet_xy[support] + location),
         step_ideal=ideal,
         step_location=location,
         t_touchdown=t0 + t_s,

@@ -56,6 +56,29 @@ class BalanceParams(Record):
         alpha_law: ``beta_gamma`` (§4.2, the paper's) or ``geometric`` (eq. 16).
         lam: λ < 0 of §4.2, convergence of α to 1 near the SP boundary.
         alpha_blend: β band where α's two branches are blended (0: the paper's law exactly).
+        plan_cop: the COP :math:`X_{COP,0}` of eq. (7): ``support_sole``, the support sole's
+            (inner) point nearest the ICP at t0 — the COP single support can hold during the
+            step — or ``t0``, the COP applied at t0 (§3.1's wording; in double support it lies
+            between the feet, where the single support cannot keep it). See the README for the
+            measured comparison.
+        alpha_rate: largest rate of change of the applied α₀ in double support [1/s]: the
+            applied α follows the §4.2 law (or, once a step is planned, full load on the support
+            leg) from its last applied value, :math:`|\\Delta\\alpha_0| \\le` ``alpha_rate`` Δt.
+            A contact change sets it (single support: 1 on the stance leg).
+        alpha_shift_rate: the same limit [1/s] once a step is planned (the weight shift to the
+            support leg before lift-off, which waits for the measured unloading of the swing
+            foot).
+        alpha_hold_gain: the applied α is kept in the interval where eq. (1) can still realise
+            the COP of eq. (10) with this gain :math:`K_h` [1/s] (projected onto the inner SP),
+            while no step is planned: the law may move the load, but not so far that the COP
+            loses the authority to bring the ICP back toward the SZ at rate :math:`K_h`. 0 turns
+            the guard off (the law through the rate limit alone: then the paper's push 2, scaled
+            by 0.8, left the SP and the run fell after a step; see the README).
+        alpha_min: smallest share of each foot in double support while no step is planned
+            (the law's target is kept in [alpha_min, 1 − alpha_min]): an unloaded stance foot has
+            no friction to hold it (one slid 12 cm in MuJoCo after a step). The desired COP is
+            then moved to the nearest point eq. (1) can realise with the applied α
+            (:func:`wbc.balance.geometry.realisable_cop`).
         cop_margin: the desired COP is projected onto the SP shrunk by this margin [m], so that
             no foot is asked to press on its very edge (where it starts to tip).
         trunk_priority: when the trunk moment and the correction force together ask for a COP
@@ -88,6 +111,11 @@ class BalanceParams(Record):
     alpha_law: Literal["beta_gamma", "geometric"] = "beta_gamma"
     lam: number(lt=0) = -5.0
     alpha_blend: NonNegativeFloat = 0.1
+    plan_cop: Literal["support_sole", "t0"] = "support_sole"
+    alpha_rate: PositiveFloat = 5.0
+    alpha_shift_rate: PositiveFloat = 10.0
+    alpha_min: number(ge=0, lt=0.5) = 0.1
+    alpha_hold_gain: NonNegativeFloat = 2.0
     cop_margin: NonNegativeFloat = 0.01
     trunk_priority: Bool = True
     icp_priority_in_step: Bool = True

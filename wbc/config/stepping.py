@@ -12,9 +12,9 @@ class SteppingParams(Record):
     """Phases of a step: weight shift, swing, landing.
 
     Attributes:
-        shift_time: longest weight transfer before lift-off [s].
-        unload_fraction: lift off when the swing foot carries less than this fraction of the
-            weight (0 < f < 1).
+        unload_fraction: lift off when the swing foot's measured load is less than this fraction
+            of the weight (0 < f < 1); the layer moves the load to the support leg meanwhile
+            (``icp.alpha_rate``).
         swing_duration: shortest swing time [s]; the swing lasts until the plan's touchdown
             time :math:`t_0 + t_s` when that is later.
         swing_height: apex height of the sole [m].
@@ -25,7 +25,6 @@ class SteppingParams(Record):
         landing_speed: downward sole speed while landing [m/s].
     """
 
-    shift_time: PositiveFloat = 0.12
     unload_fraction: number(gt=0, lt=1) = 0.05
     swing_duration: PositiveFloat = 0.35
     swing_height: PositiveFloat = 0.05

@@ -212,13 +212,10 @@ class BalanceController:
         if contacts.touchdown:
             self.layer.finish_step()
         self._stance = contacts.stance
-        alpha = balance.alpha.copy()
-        if contacts.support is not None:
-            s = contacts.support
-            if contacts.phase is Phase.WEIGHT_SHIFT:
-                alpha[s] = max(alpha[s], contacts.alpha_min_support)
-            else:
-                alpha[s] = 1.0
-            alpha[1 - s] = 1.0 - alpha[s]
+        # The layer applies α in double support (the weight shift included: full load on the
+        # support leg through its rate limit); once the swing foot is off, all on the support.
+        if contacts.support is not None and contacts.phase is not Phase.WEIGHT_SHIFT:
+            alpha = np.zeros(2)
+            alpha[contacts.support] = 1.0
             balance = replace(balance, alpha=alpha)
         return balance, contacts

@@ -116,9 +116,14 @@ def test_between_sz_and_sp(xi: tuple[float, float], k_icp: float) -> None:
     np.testing.assert_allclose(out.cop_d_raw, cop_raw, atol=1e-12)
     # the first tick applies the law (kept in [alpha_min, 1 - alpha_min]), and the COP is moved
     # to the nearest point eq. (1) realises with it
+    # kept where eq. (1) realises the hold COP (eq. 10 with alpha_hold_gain, in the inner SP):
+    # h_y in [0.2 α₀ − 0.14, 0.2 α₀ − 0.06]
     law = float(np.clip(out.alpha_law[0], 0.1, 0.9))
-    np.testing.assert_allclose(out.alpha, [law, 1.0 - law], atol=1e-12)
-    np.testing.assert_allclose(out.cop_d, realisable_box(cop_raw, law), atol=1e-12)
+    k_hold = BalanceParams().alpha_hold_gain
+    hold = clip_box(xi_v - (k_hold / W0) * (icp_d - xi_v), INNER_BOX)
+    law = float(np.clip(law, (hold[1] + 0.06) / 0.2, (hold[1] + 0.14) / 0.2))
+    np.testing.assert_allclose(out.alpha, [law, 1.0 - law], atol=1e-9)
+    np.testing.assert_allclose(out.cop_d, realisable_box(cop_raw, law), atol=1e-9)
     check_correction_force(out)
     assert out.plan is None
 
@@ -141,7 +146,9 @@ def test_outside_sp_plan_created_and_held_until_finish_step() -> None:
     assert np.all(np.abs(plan.cop_t0) <= SP_BOX + 1e-12)  # a COP the feet can realise
     np.testing.assert_allclose(plan.icp_predicted, _eq7(xi0, plan.cop_t0, params.t_s), rtol=1e-9)
     # the step is clipped: the desired ICP is the centre of the clipped step's polygon
-    np.testing.assert_allclose(plan.icp_target, 0.5 * (plan.step_location + [0.0, 0.1]), atol=1e-14)
+    np.testing.assert_allclose(
+        plan.icp_target, 0.5 * (plan.step_location + np.array([0.0, 0.1])), atol=1e-14
+    )
     np.testing.assert_allclose(out.icp_d, plan.icp_target, atol=1e-14)
     assert np.all(np.abs(out.cop_d) <= INNER_BOX + 1e-12)
     check_correction_force(out)
@@ -178,8 +185,9 @@ def test_no_step_planned_in_single_support() -> None:
 
 def test_applied_alpha_follows_the_law_through_the_rate_limit() -> None:
     """Ticks of 1 ms with the ICP jumping near the left sole's edge: the applied α₀ moves toward
-    the §4.2 law by exactly ``alpha_rate`` Δt per tick until it meets it, then equals it."""
-    params = BalanceParams()
+    the §4.2 law by exactly ``alpha_rate`` Δt per tick until it meets it, then equals it (the
+    COP-hold guard off: ``alpha_hold_gain`` = 0)."""
+    params = BalanceParams(alpha_hold_gain=0.0)
     layer = BalanceLayer(MASS, params)
     run(layer, 0.0, np.zeros(2))  # at rest: α = (0.5, 0.5)
     xi = np.array([0.085, 0.12])  # outside the SZ, inside the SP, near the left foot
@@ -188,7 +196,8 @@ def test_applied_alpha_follows_the_law_through_the_rate_limit() -> None:
     for k in range(1, 200):
         out = run(layer, k * dt, xi)
         target = min(1.0 - params.alpha_min, max(params.alpha_min, out.alpha_law[0]))
-        expected = previous + float(np.clip(target - previous, -params.alpha_rate * dt, params.alpha_rate * dt))
+        limit = params.alpha_rate * dt
+        expected = previous + float(np.clip(target - previous, -limit, limit))
         assert out.alpha[0] == pytest.approx(expected, abs=1e-12)
         assert out.alpha.sum() == pytest.approx(1.0, abs=1e-15)
         if reached is None and abs(out.alpha[0] - target) < 1e-12:
@@ -225,6 +234,8 @@ def test_cop_during_a_step_brings_the_icp_to_the_target_at_touchdown() -> None:
         t += 10 * dt
     error = float(np.linalg.norm(xi - plan.icp_target))
     error_open = float(np.linalg.norm(xi_open - plan.icp_predicted))
-    print(f"ICP at touchdown: {error * 1000:.1f} mm from the target (open loop {error_open * 1000:.0f} mm)")
+    print(
+        f"ICP at touchdown {error * 1000:.1f} mm from the target (open loop {error_open * 1e3:.0f})"
+    )
     assert error < 0.005
     assert error_open > 10 * error

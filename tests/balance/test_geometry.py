@@ -7,7 +7,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wbc.balance.geometry import GeometryCache, SupportGeometry, compute_support_geometry
+from wbc.balance.geometry import (
+    GeometryCache,
+    SupportGeometry,
+    alpha_facets,
+    compute_support_geometry,
+    minkowski_sum,
+    realisable_cop,
+)
 from wbc.balance.polygon import ConvexPolygon
 from wbc.balance.support import sole_corners
 
@@ -110,3 +117,51 @@ def test_zero_tolerance_refresh_equals_a_fresh_computation() -> None:
         _assert_same(cached, compute_support_geometry(feet, stance, 0.7, 0.01))
     assert cache.rebuilds + cache.refreshes == 300
     assert 3 <= cache.rebuilds <= 20  # start, lift-off, touchdown, and the SP's new vertices
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_minkowski_sum_equals_the_hull_of_all_vertex_sums(seed: int) -> None:
+    """The O(n + m) edge merge against scipy's hull of every pairwise vertex sum: same area,
+    each one's vertices inside the other, same projections of random points."""
+    rng = np.random.default_rng(seed)
+    for _ in range(40):
+        a = ConvexPolygon.hull(rng.normal(size=(rng.integers(3, 8), 2)))
+        b = ConvexPolygon.hull(rng.normal(size=(rng.integers(3, 8), 2)) * rng.uniform(0.05, 2))
+        got = minkowski_sum(a, b)
+        ref = ConvexPolygon.hull((a.vertices[:, None] + b.vertices[None]).reshape(-1, 2))
+        assert got.area == pytest.approx(ref.area, rel=1e-9)
+        assert min(got.signed_distance(v) for v in ref.vertices) > -1e-9
+        assert min(ref.signed_distance(v) for v in got.vertices) > -1e-9
+        p = rng.normal(size=2) * 3
+        np.testing.assert_allclose(got.project(p), ref.project(p), atol=1e-9)
+
+
+@pytest.mark.parametrize("alpha0", [0.0, 0.1, 0.37, 0.5, 0.93, 1.0])
+def test_realisable_cop_is_the_nearest_point_eq1_reaches(alpha0: float) -> None:
+    """Brute force: α₀ p₀ + α₁ p₁ over a grid of COPs in both (yawed) soles; the point returned
+    is reachable (within the grid's resolution) and no grid point is nearer the target."""
+    soles = [
+        ConvexPolygon.hull(sole_corners(np.array([0.05, 0.11, 0.0]), _yaw(0.2), (0.1, 0.04))),
+        ConvexPolygon.hull(sole_corners(np.array([-0.05, -0.11, 0.0]), _yaw(-0.1), (0.1, 0.04))),
+    ]
+    alpha = np.array([alpha0, 1.0 - alpha0])
+    facets = alpha_facets(*soles)
+    u = np.linspace(0.0, 1.0, 21)
+    grids = []
+    for sole in soles:
+        v = sole.vertices  # a quadrilateral: bilinear grid over it
+        s, t = np.meshgrid(u, u)
+        s, t = s.ravel()[:, None], t.ravel()[:, None]
+        grids.append((1 - s) * ((1 - t) * v[0] + t * v[1]) + s * ((1 - t) * v[3] + t * v[2]))
+    reach = (alpha0 * grids[0][:, None] + (1 - alpha0) * grids[1][None]).reshape(-1, 2)
+    rng = np.random.default_rng(int(alpha0 * 100))
+    for target in rng.uniform(-0.3, 0.3, size=(20, 2)):
+        got = realisable_cop(soles, alpha, target, facets)
+        nearest = reach[np.argmin(np.linalg.norm(reach - target, axis=1))]
+        assert np.linalg.norm(got - target) <= np.linalg.norm(nearest - target) + 1e-9
+        assert np.min(np.linalg.norm(reach - got, axis=1)) < 0.012  # grid step ~1 cm
+
+
+def _yaw(angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])

@@ -28,11 +28,14 @@ import pytest
 from wbc.balance.cases import BalanceCase
 from wbc.balance.contact_plan import Phase
 from wbc.balance.geometry import SupportGeometry, compute_support_geometry
+from wbc.balance.layer import BalanceOutput
+from wbc.balance.lip import cop_for_icp_rate
 from wbc.balance.polygon import ConvexPolygon
 from wbc.balance.support import sole_corners
 from wbc.config.balance import BalanceParams
 from wbc.config.scenario import load_scenario
 from wbc.control.balance_controller import BalanceController
+from wbc.distribution.cop_allocation import realizable_alpha_range
 from wbc.sim.controllers import BalanceRun
 from wbc.sim.runner import prepare_run
 
@@ -48,6 +51,9 @@ class Trace:
     icp_d: list[np.ndarray] = field(default_factory=list)
     sz: list[ConvexPolygon] = field(default_factory=list)
     alpha: list[np.ndarray] = field(default_factory=list)
+    alpha_law: list[np.ndarray] = field(default_factory=list)
+    hold_interval: list[tuple[float, float] | None] = field(default_factory=list)
+    planned: list[bool] = field(default_factory=list)
     cop_measured: list[np.ndarray] = field(default_factory=list)
     sp_measured: list[ConvexPolygon] = field(default_factory=list)
     normal_force: list[np.ndarray] = field(default_factory=list)
@@ -90,6 +96,9 @@ def trace() -> Trace:
         out.icp_d.append(b.icp_d.copy())
         out.sz.append(b.sz)
         out.alpha.append(b.alpha.copy())
+        out.alpha_law.append(b.alpha_law.copy())
+        out.planned.append(b.plan is not None)
+        out.hold_interval.append(_hold_interval(b, controller.layer.params))
         out.cop_measured.append(state.contacts.cop_world[:2].copy())
         out.sp_measured.append(ConvexPolygon.hull(np.vstack(soles)))
         out.normal_force.append(state.contacts.normal_force.copy())
@@ -103,6 +112,15 @@ def trace() -> Trace:
     out.steps = controller.stepping.steps_taken
     out.geometry_builds = controller.layer.geometry.rebuilds
     return out
+
+
+def _hold_interval(b: BalanceOutput, params: BalanceParams) -> tuple[float, float] | None:
+    """The α₀ interval where eq. (1) realises the hold COP (eq. 10 with ``alpha_hold_gain``,
+    in the inner SP), recomputed with :func:`realizable_alpha_range` (brute-force tested)."""
+    if b.sp_inner is None or len(b.soles_inner) != 2:
+        return None
+    hold = b.sp_inner.project(cop_for_icp_rate(b.icp, b.icp_d, b.omega0, params.alpha_hold_gain))
+    return realizable_alpha_range(hold, b.soles_inner[0], b.soles_inner[1])
 
 
 def _hausdorff(a: ConvexPolygon, b: ConvexPolygon) -> float:
@@ -219,3 +237,41 @@ def test_measured_cop_inside_support_polygon_in_double_support(trace: Trace) -> 
     depth = min(trace.sp_measured[k].signed_distance(trace.cop_measured[k]) for k in ticks)
     print(f"measured COP: at least {depth * 1000:.2f} mm inside the measured SP in double support")
     assert depth > 0.0
+
+
+def test_applied_alpha_follows_the_law_within_the_rate_limit_in_push_2(trace: Trace) -> None:
+    """Case 2 of push 2: every tick's applied α₀ is the last one moved toward the §4.2 law (kept
+    in [alpha_min, 1 - alpha_min]) by at most ``alpha_rate`` Δt, then kept in the interval where
+    eq. (1) still realises the COP that brings the ICP back at ``alpha_hold_gain`` (recomputed
+    here); and the load split MuJoCo measures, R_n0 / (R_n0 + R_n1) (eq. 1's α), is that α."""
+    params = BalanceParams()
+    ticks = [
+        k
+        for k in _window(trace, 3.0, 5.0)
+        if trace.case[k] is BalanceCase.OUTSIDE_SZ and not trace.planned[k]
+    ]
+    assert len(ticks) > 100
+    dt = trace.t[1] - trace.t[0]
+    limit = params.alpha_rate * dt
+    held = 0
+    for k in ticks:
+        previous, law = float(trace.alpha[k - 1][0]), float(trace.alpha_law[k][0])
+        target = min(1.0 - params.alpha_min, max(params.alpha_min, law))
+        expected = previous + min(limit, max(-limit, target - previous))
+        interval = trace.hold_interval[k]
+        if interval is not None:
+            bounded = min(interval[1], max(interval[0], expected))
+            held += abs(bounded - expected) > 1e-9
+            expected = bounded
+        assert trace.alpha[k][0] == pytest.approx(expected, abs=1e-6), trace.t[k]
+    forces = np.array([trace.normal_force[k] for k in ticks])
+    measured = forces[:, 0] / forces.sum(axis=1)
+    applied = np.array([trace.alpha[k][0] for k in ticks])
+    laws = np.array([trace.alpha_law[k][0] for k in ticks])
+    gap = np.abs(measured - applied)
+    print(
+        f"push 2, case 2: {len(ticks)} ticks; law α0 {laws.min():.3f}-{laws.max():.3f}, applied"
+        f" {applied.min():.3f}-{applied.max():.3f} (hold guard binding on {held} ticks);"
+        f" measured load split within {gap.max():.3f} of the applied α (mean {gap.mean():.4f})"
+    )
+    assert gap.max() < 0.03

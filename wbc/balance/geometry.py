@@ -34,7 +34,9 @@ __all__ = [
     "alpha_interval",
     "compute_support_geometry",
     "inner_soles",
+    "minkowski_sum",
     "realisable_cop",
+    "realisable_set",
 ]
 
 
@@ -113,6 +115,60 @@ def alpha_interval(facets: np.ndarray | None, target: np.ndarray) -> tuple[float
     return lo, max(lo, hi)
 
 
+def minkowski_sum(a: ConvexPolygon, b: ConvexPolygon) -> ConvexPolygon:
+    """Minkowski sum :math:`A \\oplus B` of two convex polygons (vertices counter-clockwise).
+
+    The classic edge merge: start from the sum of both lowest-leftmost vertices and walk the
+    edges of both polygons in the order of their angles, O(n + m) (no hull is built).
+    """
+    va, vb = _from_lowest(a.vertices), _from_lowest(b.vertices)
+    if len(va) < 3 or len(vb) < 3:
+        return ConvexPolygon.hull((va[:, None, :] + vb[None, :, :]).reshape(-1, 2))
+    na, nb = len(va), len(vb)
+    ea, eb = np.roll(va, -1, axis=0) - va, np.roll(vb, -1, axis=0) - vb
+    out = [va[0] + vb[0]]
+    i = j = 0
+    while i < na or j < nb:
+        if j >= nb:
+            step = ea[i]
+            i += 1
+        elif i >= na:
+            step = eb[j]
+            j += 1
+        else:
+            cross = ea[i][0] * eb[j][1] - ea[i][1] * eb[j][0]
+            if cross > 1e-15:
+                step = ea[i]
+                i += 1
+            elif cross < -1e-15:
+                step = eb[j]
+                j += 1
+            else:
+                step = ea[i] + eb[j]
+                i += 1
+                j += 1
+        out.append(out[-1] + step)
+    return ConvexPolygon(np.array(out[:-1]))
+
+
+def _from_lowest(vertices: np.ndarray) -> np.ndarray:
+    """Vertices rolled to start at the lowest (then leftmost) one."""
+    k = int(np.lexsort((vertices[:, 0], vertices[:, 1]))[0])
+    return np.roll(vertices, -k, axis=0)
+
+
+def realisable_set(soles: Sequence[ConvexPolygon], alpha: np.ndarray) -> ConvexPolygon:
+    """The global COPs eq. (1) reaches with loads ``alpha``: :math:`\\bigoplus_i \\alpha_i S_i`
+    over the loaded feet (single support: the loaded sole itself)."""
+    loaded = [(float(a), s) for a, s in zip(alpha, soles, strict=True) if a > 1e-12]
+    if len(loaded) == 1:
+        return loaded[0][1]
+    total = ConvexPolygon(loaded[0][0] * loaded[0][1].vertices)
+    for a, sole in loaded[1:]:
+        total = minkowski_sum(total, ConvexPolygon(a * sole.vertices))
+    return total
+
+
 def realisable_cop(
     soles: Sequence[ConvexPolygon],
     alpha: np.ndarray,
@@ -122,30 +178,22 @@ def realisable_cop(
     """The point (2,) [m] nearest ``target`` that eq. (1) can realise with the loads ``alpha``.
 
     With foot loads :math:`\\alpha_i` and foot COPs :math:`p_i \\in S_i`, eq. (1) reaches the
-    Minkowski sum :math:`R(\\alpha) = \\alpha_0 S_0 \\oplus \\alpha_1 S_1` (the hull of the
-    sums of the scaled vertices); the result is the Euclidean projection of ``target`` onto
-    :math:`R(\\alpha)`. A foot with :math:`\\alpha_i = 0` adds nothing (single support: the
-    loaded sole itself).
+    Minkowski sum :math:`R(\\alpha) = \\alpha_0 S_0 \\oplus \\alpha_1 S_1`
+    (:func:`realisable_set`); the result is the Euclidean projection of ``target`` onto it.
 
     Args:
         soles: the feet's (inner) sole polygons.
         alpha: loads (n,), summing to 1.
         target: the wanted global COP (2,) [m].
         facets: the double-support (COP, α₀) facets (:func:`alpha_facets`), if known: a target
-            whose interval holds α₀ is returned as is, without building the hull.
+            whose interval holds α₀ is returned as is, without building the sum.
     """
     target = np.asarray(target, float)
-    loaded = [(float(a), s) for a, s in zip(alpha, soles, strict=True) if a > 1e-12]
     if facets is not None and len(alpha) == 2:
         interval = alpha_interval(facets, target)
         if interval is not None and interval[0] - 1e-12 <= alpha[0] <= interval[1] + 1e-12:
             return target.copy()
-    if len(loaded) == 1:
-        return loaded[0][1].project(target)
-    points = np.zeros((1, 2))
-    for a, sole in loaded:
-        points = (points[:, None, :] + a * sole.vertices[None, :, :]).reshape(-1, 2)
-    return ConvexPolygon.hull(points).project(target)
+    return realisable_set(soles, alpha).project(target)
 
 
 def compute_support_geometry(

@@ -35,7 +35,13 @@ import numpy as np
 
 from wbc.balance.alpha import alpha_from_beta_gamma, beta, gamma, geometric_alpha
 from wbc.balance.cases import BalanceCase, classify
-from wbc.balance.geometry import GeometryCache, SupportGeometry, alpha_interval, realisable_cop
+from wbc.balance.geometry import (
+    GeometryCache,
+    SupportGeometry,
+    alpha_interval,
+    realisable_cop,
+    realisable_set,
+)
 from wbc.balance.lip import cop_for_icp_rate, correction_force, icp, omega0, touchdown_gain
 from wbc.balance.polygon import ConvexPolygon
 from wbc.balance.reach import reachable_com_height
@@ -314,15 +320,26 @@ class BalanceLayer:
 
 class _RealisableCop:
     """The COPs eq. (1) can realise with the applied α, as the polygon interface
-    :func:`~wbc.balance.wrench.limit_to_support` needs (``contains``, ``project``)."""
+    :func:`~wbc.balance.wrench.limit_to_support` needs (``contains``, ``project``); the
+    Minkowski sum is built only if a point is outside the cheap facet test."""
 
     def __init__(
         self, soles: tuple[ConvexPolygon, ...], alpha: np.ndarray, facets: np.ndarray | None
     ) -> None:
         self.soles, self.alpha, self.facets = soles, alpha, facets
+        self._polygon: ConvexPolygon | None = None
+
+    def _set(self) -> ConvexPolygon:
+        if self._polygon is None:
+            self._polygon = realisable_set(self.soles, self.alpha)
+        return self._polygon
 
     def project(self, point: np.ndarray) -> np.ndarray:
-        return realisable_cop(self.soles, self.alpha, point, self.facets)
+        return self._set().project(point)
 
     def contains(self, point: np.ndarray) -> bool:
-        return bool(np.allclose(self.project(point), point, atol=1e-9))
+        if self.facets is not None:
+            interval = alpha_interval(self.facets, point)
+            a0 = float(self.alpha[0])
+            return interval is not None and interval[0] - 1e-12 <= a0 <= interval[1] + 1e-12
+        return self._set().contains(point)

@@ -1,0 +1,118 @@
+"""The paper's push 3 from rest (350 N forward for 0.075 s at the phantom, unscaled), in MuJoCo:
+the step ends with the ICP inside the new polygon's stability zone and both feet loaded.
+
+Everything checked is MuJoCo's own: the ICP from the plant's COM and COM velocity
+(``subtree_com`` / ``mj_subtreeVel`` of the whole system, :math:`\\xi = x + \\dot x/\\omega_0`,
+:math:`\\omega_0 = \\sqrt{g/z}`), the new support polygon from the sole sites (scipy hull), its
+stability zone scaled by the paper's 70 % about the hull's area centroid, and the measured
+contact normal forces. The controller's own bookkeeping is not used.
+
+Targets (issue 13): at the touchdown of the step the ICP is inside the new SZ; the final double
+support carries each foot at least 25 % of the weight.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+from scipy.spatial import ConvexHull
+
+from wbc.balance.contact_plan import Phase
+from wbc.config.scenario import load_scenario
+from wbc.sim.controllers import BalanceRun
+from wbc.sim.runner import prepare_run
+
+SCENARIO = Path(__file__).resolve().parents[2] / "tasks" / "paper_scenarios.yaml"
+PUSH_3 = (350.0, 0.0, 0.0)  # paper [0, 350, 0] N (x right, y forward) -> world x forward
+DURATION = 3.5
+
+
+def _sole_corners(data: mujoco.MjData, site: int, half: tuple[float, float]) -> np.ndarray:
+    R = data.site_xmat[site].reshape(3, 3)
+    local = np.array([[1, 1, 0], [-1, 1, 0], [-1, -1, 0], [1, -1, 0]]) * [half[0], half[1], 0]
+    return (data.site_xpos[site] + local @ R.T)[:, :2]
+
+
+def _area_centroid(points: np.ndarray) -> np.ndarray:
+    v = points[ConvexHull(points).vertices]
+    total, moment = 0.0, np.zeros(2)
+    for i in range(1, len(v) - 1):
+        u, w = v[i] - v[0], v[i + 1] - v[0]
+        area = 0.5 * abs(u[0] * w[1] - u[1] * w[0])
+        total += area
+        moment += area * (v[0] + v[i] + v[i + 1]) / 3
+    return moment / total
+
+
+def _depth_in_sz(points: np.ndarray, p: np.ndarray, ratio: float = 0.7) -> float:
+    """Distance [m] of p inside the hull of ``points`` scaled by ``ratio`` about its centroid
+    (positive inside: the smallest distance to an edge line; negative outside)."""
+    c = _area_centroid(points)
+    sz = ConvexHull(c + ratio * (points - c))
+    return float(-np.max(sz.equations[:, :2] @ p + sz.equations[:, 2]))
+
+
+@pytest.fixture(scope="module")
+def run() -> dict[str, object]:
+    scenario = load_scenario(SCENARIO)
+    push = scenario.pushes[2].model_copy(update={"force": PUSH_3, "start": 1.0})
+    scenario = scenario.model_copy(update={"pushes": (push,), "duration": DURATION})
+    prepared = prepare_run(scenario)
+    plant, controller, robot = prepared.plant, prepared.controller, prepared.robot
+    assert isinstance(controller, BalanceRun)
+    model, data = plant.model, plant.data
+    sites = [model.site(name).id for name in ("left_sole", "right_sole")]
+    half = robot.sole_half_size()
+    weight = mujoco.mj_getTotalmass(model) * -model.opt.gravity[2]
+    g = -model.opt.gravity[2]
+    touchdowns: list[dict[str, object]] = []
+    loads: list[np.ndarray] = []
+    fallen = False
+    state = prepared.state
+    for _ in range(round(DURATION / scenario.control.period)):
+        tau = controller.compute(plant.measure())
+        contacts = controller.controller.last_contacts
+        assert contacts is not None
+        state = plant.step(tau)
+        mujoco.mj_subtreeVel(model, data)
+        com, vcom = data.subtree_com[0].copy(), data.subtree_linvel[0].copy()
+        icp = com[:2] + vcom[:2] / math.sqrt(g / com[2])
+        if contacts.touchdown:
+            corners = np.vstack([_sole_corners(data, s, half) for s in sites])
+            touchdowns.append({"t": state.t, "icp": icp, "depth": _depth_in_sz(corners, icp)})
+        loads.append(state.contacts.normal_force.copy())
+        if state.fallen:
+            fallen = True
+            break
+    return {
+        "touchdowns": touchdowns,
+        "loads": np.array(loads),
+        "weight": weight,
+        "fallen": fallen,
+        "phase": controller.controller.last_contacts.phase,
+        "steps": controller.controller.stepping.steps_taken,
+    }
+
+
+def test_icp_inside_the_new_stability_zone_at_touchdown(run: dict[str, object]) -> None:
+    touchdowns = run["touchdowns"]
+    assert touchdowns, "no step was taken"
+    first = touchdowns[0]
+    print(
+        f"push 3 from rest: touchdown at t = {first['t']:.3f} s, ICP {first['icp'].round(3)},"
+        f" {first['depth'] * 100:.1f} cm inside the new SZ; {run['steps']} step(s)"
+    )
+    assert first["depth"] > 0.0
+
+
+def test_final_double_support_loads_both_feet(run: dict[str, object]) -> None:
+    assert not run["fallen"]
+    assert run["phase"] is Phase.DOUBLE_SUPPORT
+    final = run["loads"][-200:].mean(axis=0)  # the last 0.2 s
+    share = final / run["weight"]
+    print(f"final loads {final.round(0)} N of {run['weight']:.0f} N: {share.round(3)}")
+    assert np.all(share >= 0.25)

@@ -1,5 +1,7 @@
-"""The paper's push 3 from rest (350 N forward for 0.075 s at the phantom, unscaled), in MuJoCo:
-the step ends with the ICP inside the new polygon's stability zone and both feet loaded.
+"""The paper's push 3 (350 N forward for 0.075 s at the phantom) in MuJoCo, after its pushes 1 and
+2, all three with the paper's forces unscaled (``tasks/paper_scenarios.yaml``'s pushes x 1.25):
+the step of push 3 ends with the ICP inside the new polygon's stability zone and both feet
+loaded. (Unscaled, push 2 already takes a step; push 3 then takes one from that stance.)
 
 Everything checked is MuJoCo's own: the ICP from the plant's COM and COM velocity
 (``subtree_com`` / ``mj_subtreeVel`` of the whole system, :math:`\\xi = x + \\dot x/\\omega_0`,
@@ -27,8 +29,9 @@ from wbc.sim.controllers import BalanceRun
 from wbc.sim.runner import prepare_run
 
 SCENARIO = Path(__file__).resolve().parents[2] / "tasks" / "paper_scenarios.yaml"
-PUSH_3 = (350.0, 0.0, 0.0)  # paper [0, 350, 0] N (x right, y forward) -> world x forward
-DURATION = 3.5
+# The paper's forces (x right, y forward) in world axes (x forward, y left); see the scenario.
+PAPER_FORCES = ((100.0, 0.0, 0.0), (100.0, -100.0, 0.0), (350.0, 0.0, 0.0))
+PUSH_3_START = 5.0
 
 
 def _sole_corners(data: mujoco.MjData, site: int, half: tuple[float, float]) -> np.ndarray:
@@ -59,8 +62,12 @@ def _depth_in_sz(points: np.ndarray, p: np.ndarray, ratio: float = 0.7) -> float
 @pytest.fixture(scope="module")
 def run() -> dict[str, object]:
     scenario = load_scenario(SCENARIO)
-    push = scenario.pushes[2].model_copy(update={"force": PUSH_3, "start": 1.0})
-    scenario = scenario.model_copy(update={"pushes": (push,), "duration": DURATION})
+    pushes = tuple(
+        push.model_copy(update={"force": force})
+        for push, force in zip(scenario.pushes, PAPER_FORCES, strict=True)
+    )
+    assert pushes[2].start == PUSH_3_START
+    scenario = scenario.model_copy(update={"pushes": pushes})
     prepared = prepare_run(scenario)
     plant, controller, robot = prepared.plant, prepared.controller, prepared.robot
     assert isinstance(controller, BalanceRun)
@@ -73,7 +80,7 @@ def run() -> dict[str, object]:
     loads: list[np.ndarray] = []
     fallen = False
     state = prepared.state
-    for _ in range(round(DURATION / scenario.control.period)):
+    for _ in range(round(scenario.duration / scenario.control.period)):
         tau = controller.compute(plant.measure())
         contacts = controller.controller.last_contacts
         assert contacts is not None
@@ -99,12 +106,12 @@ def run() -> dict[str, object]:
 
 
 def test_icp_inside_the_new_stability_zone_at_touchdown(run: dict[str, object]) -> None:
-    touchdowns = run["touchdowns"]
-    assert touchdowns, "no step was taken"
+    touchdowns = [td for td in run["touchdowns"] if td["t"] > PUSH_3_START]
+    assert touchdowns, "push 3 took no step"
     first = touchdowns[0]
     print(
-        f"push 3 from rest: touchdown at t = {first['t']:.3f} s, ICP {first['icp'].round(3)},"
-        f" {first['depth'] * 100:.1f} cm inside the new SZ; {run['steps']} step(s)"
+        f"push 3: touchdown at t = {first['t']:.3f} s, ICP {first['icp'].round(3)},"
+        f" {first['depth'] * 100:.1f} cm inside the new SZ; {run['steps']} step(s) in the run"
     )
     assert first["depth"] > 0.0
 

@@ -21,7 +21,8 @@ Order within a tick, and why:
    :class:`~wbc.config.balance.BalanceParams`). Single support: 1 on the stance leg.
 3. Desired COP: eq. (10); during a step with the time-to-touchdown gain
    :func:`~wbc.balance.lip.touchdown_gain`, so that eq. (7) holds at touchdown from the ICP
-   measured now (closed loop: a push that goes on after :math:`t_0` is corrected). It is then
+   measured now (closed loop: a push that goes on after :math:`t_0` is corrected), in single
+   support kept ``step_cop_margin`` further inside the support sole. It is then
    moved to the nearest point eq. (1) can realise with the applied α
    (:func:`~wbc.balance.geometry.realisable_cop`), so that the distribution can apply α as
    it is and the COP together.
@@ -143,6 +144,7 @@ class BalanceLayer:
         self._alpha_last: np.ndarray | None = None
         self._cop_last: np.ndarray | None = None
         self._t_last: float | None = None
+        self._step_sole_cache: tuple[ConvexPolygon, StepPlan | None, ConvexPolygon] | None = None
         p = self.params
         self.geometry = GeometryCache(p.sz_ratio, p.cop_margin, p.geometry_tolerance)
 
@@ -217,9 +219,15 @@ class BalanceLayer:
         if double:
             facets = geometry.alpha_facets
             cop_d = realisable_cop(soles_inner, alpha, cop_raw, facets)
+        elif self.plan is not None and p.step_cop_margin > 0.0:
+            cop_d = self._step_sole(sp_inner).project(cop_raw)
         else:
             cop_d = sp_inner.project(cop_raw)
-        realisable = _RealisableCop(soles_inner, alpha, geometry.alpha_facets if double else None)
+        realisable: _RealisableCop | ConvexPolygon = _RealisableCop(
+            soles_inner, alpha, geometry.alpha_facets if double else None
+        )
+        if not double and self.plan is not None and p.step_cop_margin > 0.0:
+            realisable = self._step_sole(sp_inner)
         z_hold = self.z_ref
         if feet.hips_world is not None and feet.ankles_world is not None:
             z_reach = reachable_com_height(
@@ -277,6 +285,15 @@ class BalanceLayer:
             geometry=geometry,
         )
 
+    def _step_sole(self, sole: ConvexPolygon) -> ConvexPolygon:
+        """The support sole shrunk by ``step_cop_margin`` (kept while the sole and plan are)."""
+        cache = self._step_sole_cache
+        if cache is None or cache[0] is not sole or cache[1] is not self.plan:
+            shrunk = sole.shrunk(self.params.step_cop_margin)
+            cache = (sole, self.plan, sole if shrunk.is_degenerate else shrunk)
+            self._step_sole_cache = cache
+        return cache[2]
+
     def _applied_alpha(
         self,
         t: float,
@@ -293,7 +310,9 @@ class BalanceLayer:
         with :math:`\\alpha_0^*` the law kept in [``alpha_min``, 1 − ``alpha_min``] (1 on the
         support leg once a step is planned) and r = ``alpha_rate`` [1/s] (``alpha_shift_rate``
         once a step is planned); then, with no step planned, kept in ``hold``: the interval of
-        α₀ where eq. (1) realises the COP of eq. (10) with ``alpha_hold_gain``.
+        α₀ where eq. (1) realises the COP of eq. (10) with ``alpha_hold_gain`` (the guard wins
+        over ``alpha_min``: with the floor applied after it, the paper scenario's push 3 ended
+        in a fall after three more steps).
         """
         p = self.params
         if not all(stance):

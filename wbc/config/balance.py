@@ -81,6 +81,13 @@ class BalanceParams(Record):
             (:func:`wbc.balance.geometry.realisable_cop`).
         cop_margin: the desired COP is projected onto the SP shrunk by this margin [m], so that
             no foot is asked to press on its very edge (where it starts to tip).
+        step_cop_margin: during a step's single support, the desired COP is kept this much
+            further inside the support sole [m] (on top of ``cop_margin``). The closed-loop COP
+            of eq. (10) with the time-to-touchdown gain otherwise sits on the sole's edge through
+            most of the swing once the weight shift has let the ICP run ahead, and in MuJoCo the
+            robot then fell forward after touchdown (paper scenario, pushes x 0.8, with 0 and
+            0.01 m; 500 N x 0.075 s from rest with 0 to 0.02 m); with 0.03–0.04 m both stand
+            (see the README).
         trunk_priority: when the trunk moment and the correction force together ask for a COP
             outside the SP, keep the moment and reduce the force (True), or keep the force.
         icp_priority_in_step: during a step, keep the correction force even with
@@ -117,6 +124,7 @@ class BalanceParams(Record):
     alpha_min: number(ge=0, lt=0.5) = 0.1
     alpha_hold_gain: NonNegativeFloat = 2.0
     cop_margin: NonNegativeFloat = 0.01
+    step_cop_margin: NonNegativeFloat = 0.04
     trunk_priority: Bool = True
     icp_priority_in_step: Bool = True
     kz: NonNegativeFloat = 100.0

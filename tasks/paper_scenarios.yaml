@@ -10,15 +10,25 @@
 # SCALED: all three forces are multiplied by one factor, 0.8 (issue 3 allows it when no
 # plausible model gives the paper's outcomes with the exact pushes):
 #   world [80, 0, 0] N, [80, -80, 0] N, [280, 0, 0] N.
-# Why: with exo12 (83 kg, COM 0.835 m, soles 0.24 x 0.11 m) and this stance, an ideal LIP of the
-# paper's controller keeps push 2's ICP only 0.65 cm inside the region the COP can reach (soles
-# minus the 1 cm cop_margin); a LIP scan over 70-90 kg, the stance, sole half-length 0.12-0.13 m
-# never gave more than ~1.7 cm. In MuJoCo the pushes act 0.345 m above the COM, and answering
-# the pitch they cause takes COP authority: at scale 1.0 the ICP leaves the SP on push 2.
-# Scales 0.78, 0.80 and 0.82 all give the paper's three outcomes (0.8 = the exact pushes on a
-# 104 kg machine): push 1 inside SZ, no correction; push 2 leaves SZ, stays in SP and is brought
-# back to the SZ; push 3 leaves SP, a step with the left leg as support, the robot ends standing.
-#
+# Why, measured (issue 13; icp.mode: issue13 below, the plan and alpha law of the README): with
+# the exact pushes push 2 takes the ICP out of the SP and exo12 steps (t0 = 3.145 s, right
+# support); it steps again on push 3 and ends standing, each foot >= 35 % of the weight (with
+# the 4 cm step COP margin; tests/control/test_touchdown_mujoco.py). An ideal LIP of
+# this controller keeps push 2 inside the SP (2.3 cm out of the SZ, 1.7 cm inside the SP). The
+# MuJoCo effects that take the margin away, each removed alone and then together (pushes x 1.0):
+#   nothing removed                                     push 2 leaves the SP (t0 3.145 s)
+#   push applied at the COM, not 0.345 m above it       leaves the SP (t0 3.223 s)
+#   trunk_priority: false (trunk moment not first)      leaves the SP (t0 3.292 s)
+#   cop_margin: 0 (COP allowed on the sole edges)       leaves the SP (t0 3.147 s)
+#   any two of the three                                leaves the SP (t0 3.22-3.57 s)
+#   all three                                           stays in the SP (3.4 cm out of the SZ),
+#                                                       push 3 steps (left support), stands
+# so the scale stands for the three together: the pitch the high push causes, the COP authority
+# the trunk's moment takes first, and the 1 cm of each sole the COP may not use.
+# With the scale: push 1 inside SZ, no correction; push 2 leaves SZ (1.5 cm), stays in SP and is
+# brought back to the SZ; push 3 leaves SP, a step with the left leg as support, the robot ends
+# standing (no longer a wide plateau: without the 4 cm step COP margin 0.75-0.82 all fell after
+# push 3's step; the legacy controller stood at 0.78-0.82).
 # Feet: staggered, left sole 0.10 m ahead of the right (paper Fig. 6: a forward push brings the
 # ICP nearer the left foot), sole centres 0.22 m apart laterally.
 #
@@ -44,8 +54,11 @@ controller:
     k_icp: 100.0          # paper
     sz_ratio: 0.7         # paper: 70 % (linear scale about the SP centroid)
     t_s: 0.35             # machine step time (paper: 1 s, operator)
+    mode: issue13         # step plan and alpha of issue 13 (README)
+    step_cop_margin: 0.04   # support-sole COP 4 cm inside during a step [m] (README)
   stepping:
     swing_duration: 0.3
+    liftoff_timeout: false  # lift off on the measured unloading only (issue 13)
 pushes:
   - body: phantom
     force: [80.0, 0.0, 0.0]      # paper 100 N forward x 0.8

@@ -103,10 +103,11 @@ def test_moving_inside_sz_no_correction() -> None:
     check_correction_force(out)
 
 
+@pytest.mark.parametrize("mode", ["legacy", "issue13"])
 @pytest.mark.parametrize("k_icp", [1.0, 100.0])
 @pytest.mark.parametrize("xi", [(0.085, 0.02), (0.09, 0.13), (-0.02, -0.14), (-0.075, 0.11)])
-def test_between_sz_and_sp(xi: tuple[float, float], k_icp: float) -> None:
-    layer = BalanceLayer(MASS, BalanceParams(k_icp=k_icp))
+def test_between_sz_and_sp(xi: tuple[float, float], k_icp: float, mode: str) -> None:
+    layer = BalanceLayer(MASS, BalanceParams(k_icp=k_icp, mode=mode))
     xi_v = np.array(xi)
     out = run(layer, 0.0, xi_v, np.array([0.01, 0.0]))
     assert out.case is BalanceCase.OUTSIDE_SZ
@@ -114,6 +115,12 @@ def test_between_sz_and_sp(xi: tuple[float, float], k_icp: float) -> None:
     np.testing.assert_allclose(out.icp_d, icp_d, atol=1e-12)
     cop_raw = xi_v - (k_icp / W0) * (icp_d - xi_v)  # eq. (10)
     np.testing.assert_allclose(out.cop_d_raw, cop_raw, atol=1e-12)
+    if mode == "legacy":  # the law as computed, the COP projected onto the inner SP
+        np.testing.assert_allclose(out.alpha, out.alpha_law, atol=1e-15)
+        np.testing.assert_allclose(out.cop_d, clip_box(cop_raw, INNER_BOX), atol=1e-12)
+        check_correction_force(out)
+        assert out.plan is None
+        return
     # the first tick applies the law (kept in [alpha_min, 1 - alpha_min]), and the COP is moved
     # to the nearest point eq. (1) realises with it
     # kept where eq. (1) realises the hold COP (eq. 10 with alpha_hold_gain, in the inner SP):
@@ -134,7 +141,7 @@ def _eq7(xi0: np.ndarray, cop: np.ndarray, t: float) -> np.ndarray:
 
 
 def test_outside_sp_plan_created_and_held_until_finish_step() -> None:
-    params = BalanceParams()
+    params = BalanceParams(mode="issue13")
     layer = BalanceLayer(MASS, params)
     xi0 = np.array([0.2, 0.03])
     out = run(layer, 1.0, xi0, np.array([0.05, 0.0]))
@@ -187,7 +194,7 @@ def test_applied_alpha_follows_the_law_through_the_rate_limit() -> None:
     """Ticks of 1 ms with the ICP jumping near the left sole's edge: the applied α₀ moves toward
     the §4.2 law by exactly ``alpha_rate`` Δt per tick until it meets it, then equals it (the
     COP-hold guard off: ``alpha_hold_gain`` = 0)."""
-    params = BalanceParams(alpha_hold_gain=0.0)
+    params = BalanceParams(mode="issue13", alpha_hold_gain=0.0)
     layer = BalanceLayer(MASS, params)
     run(layer, 0.0, np.zeros(2))  # at rest: α = (0.5, 0.5)
     xi = np.array([0.085, 0.12])  # outside the SZ, inside the SP, near the left foot
@@ -213,7 +220,7 @@ def test_cop_during_a_step_brings_the_icp_to_the_target_at_touchdown() -> None:
     after t0 (an extra ICP drift), and the COP of eq. (10) with the time-to-touchdown gain still
     brings the ICP to the planned polygon centre at touchdown; the open-loop hold of the COP at
     t0 (eq. 7 alone) would miss it by the drift's growth."""
-    params = BalanceParams(t_s=0.35)
+    params = BalanceParams(t_s=0.35, mode="issue13")
     layer = BalanceLayer(MASS, params)
     out = run(layer, 0.0, np.array([0.09, 0.05]))
     xi = np.array([0.102, 0.05])

@@ -39,10 +39,8 @@ PERSISTENT = [s for s in SOLVERS if s in PERSISTENT_SOLVERS]
 ACCURATE: dict[str, dict[str, float]] = {"proxqp": {"eps_abs": 1e-12}}
 AGREE = 1e-6
 #: Largest share of ticks where an OSQP answer (warm, cold or solve_qp) may be rough: its
-#: polishing failed, a cold start did not converge within max_iter, or a warm start was not
-#: accepted and the backend retried cold. On the recorded sequence of issue 13's controller: 28
-#: of 300 ticks (1 retried cold), 9 of 300 before it: 10 %.
-OSQP_ROUGH_SHARE = 0.10
+#: polishing failed, or a cold start did not converge within max_iter.
+OSQP_ROUGH_SHARE = 0.05
 
 
 @pytest.fixture(scope="module", params=["recorded", "drifting"])
@@ -104,13 +102,11 @@ def test_warm_start_agrees_with_cold_solves_and_the_reference(
         cold = make_backend(solver, p, **settings).solve(p)
         old = solve_qp(p, solver, raise_on_failure=False, **settings)
         assert warm.found, f"tick {k}: {warm.status}"
-        # An OSQP warm start that was not accepted is retried cold (retry_cold): a rough tick.
-        retried = solver == "osqp" and k > 0 and not warm.warm_started
-        assert retried or warm.warm_started == (k > 0 and solver in PERSISTENT_SOLVERS), k
+        assert warm.warm_started == (k > 0 and solver in PERSISTENT_SOLVERS), k
         assert warm.primal_residual <= 1e-6
         if solver in PERSISTENT_SOLVERS:
             assert warm.dual_residual is not None
-        rough += retried or _rough(warm) or _rough(cold) or _rough(old)
+        rough += _rough(warm) or _rough(cold) or _rough(old)
         if _rough(warm):  # x is accurate along the well-weighted directions only
             objective_ref = p.objective(x_ref)
             assert abs(warm.objective - objective_ref) <= 1e-6 * max(1.0, abs(objective_ref)), k

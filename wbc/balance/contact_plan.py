@@ -40,7 +40,7 @@ class ContactPlan:
     Attributes:
         phase: stepping phase.
         stance: feet that support the robot.
-        alpha_min_support: the support leg's α the weight shift moves to (1), or 0.
+        alpha_min_support: lower bound on the support leg's α (weight shift), or 0.
         support: the support foot during a step, or None.
         swing: the swing target, or None.
         touchdown: True on the tick a step has just landed.

@@ -93,6 +93,8 @@ class BalanceOutput:
         alpha_law: the §4.2 law's (or eq. 16's) value this tick (2,), before the rate limit;
         beta: eq. (17) (2,); gamma: eq. (18).
         k_icp: the gain of eq. (10) used this tick [1/s] (the time-to-touchdown gain in a step).
+        alpha_realised: the layer applied α itself and moved the COP to where eq. (1) realises
+            it (``mode: issue13``); False: the distribution may still adapt α (``legacy``).
         w_corr, w_act: wrenches about the COM (6,).
         plan: the active step plan, or None.
         feet_corners: sole corners used (one (4, 2) array per foot).
@@ -121,6 +123,7 @@ class BalanceOutput:
     plan: StepPlan | None
     alpha_law: np.ndarray | None = None
     k_icp: float = 0.0
+    alpha_realised: bool = False
     feet_corners: tuple[np.ndarray, ...] = ()
     soles_inner: tuple[ConvexPolygon, ...] = ()
     sp_inner: ConvexPolygon | None = None
@@ -192,7 +195,10 @@ class BalanceLayer:
                 t, xi, cop0, w0, p.t_s, feet.centers_xy, float(feet.yaw[support]), p.step_limits
             )
         k_icp = p.k_icp
-        if self.plan is not None:
+        legacy = p.mode == "legacy"
+        if self.plan is not None and legacy:
+            icp_d = self.plan.icp_predicted
+        elif self.plan is not None:
             icp_d = self.plan.icp_target
             # Eq. (10) with the gain that makes eq. (7) hold at touchdown, from the ICP now.
             k_icp = touchdown_gain(w0, self.plan.t_touchdown - t, p.k_icp)
@@ -201,6 +207,8 @@ class BalanceLayer:
         else:
             icp_d = xi.copy()
         cop_raw = cop_for_icp_rate(xi, icp_d, w0, k_icp)
+        if self.plan is not None and legacy:
+            cop_raw = self.plan.cop_t0  # legacy: held open loop where eq. (7) assumed it
 
         f0, f1 = feet.centers_xy
         b = beta(xi, f0, f1)
@@ -211,23 +219,25 @@ class BalanceLayer:
             alpha_law = geometric_alpha(com[:2], f0, f1)
         else:
             alpha_law = alpha_from_beta_gamma(float(b[0]), gam, p.lam, p.alpha_blend)
-        interval = None
-        if double and self.plan is None and p.alpha_hold_gain > 0.0:
-            hold = sp_inner.project(cop_for_icp_rate(xi, icp_d, w0, p.alpha_hold_gain))
-            interval = alpha_interval(geometry.alpha_facets, hold)
-        alpha = self._applied_alpha(t, alpha_law, feet.stance, interval)
-        if double:
-            facets = geometry.alpha_facets
-            cop_d = realisable_cop(soles_inner, alpha, cop_raw, facets)
-        elif self.plan is not None and p.step_cop_margin > 0.0:
-            cop_d = self._step_sole(sp_inner).project(cop_raw)
-        else:
+        realisable: _RealisableCop | ConvexPolygon = sp_inner
+        if legacy:
+            alpha = np.array(alpha_law, float)
             cop_d = sp_inner.project(cop_raw)
-        realisable: _RealisableCop | ConvexPolygon = _RealisableCop(
-            soles_inner, alpha, geometry.alpha_facets if double else None
-        )
-        if not double and self.plan is not None and p.step_cop_margin > 0.0:
-            realisable = self._step_sole(sp_inner)
+        else:
+            interval = None
+            if double and self.plan is None and p.alpha_hold_gain > 0.0:
+                hold = sp_inner.project(cop_for_icp_rate(xi, icp_d, w0, p.alpha_hold_gain))
+                interval = alpha_interval(geometry.alpha_facets, hold)
+            alpha = self._applied_alpha(t, alpha_law, feet.stance, interval)
+            facets = geometry.alpha_facets if double else None
+            realisable = _RealisableCop(soles_inner, alpha, facets)
+            if not double and self.plan is not None and p.step_cop_margin > 0.0:
+                realisable = self._step_sole(sp_inner)
+            cop_d = (
+                realisable.project(cop_raw)
+                if not double
+                else realisable_cop(soles_inner, alpha, cop_raw, facets)
+            )
         z_hold = self.z_ref
         if feet.hips_world is not None and feet.ankles_world is not None:
             z_reach = reachable_com_height(
@@ -279,6 +289,7 @@ class BalanceLayer:
             plan=self.plan,
             alpha_law=alpha_law,
             k_icp=k_icp,
+            alpha_realised=not legacy,
             feet_corners=tuple(feet.corners_xy),
             soles_inner=soles_inner,
             sp_inner=sp_inner,

@@ -56,6 +56,14 @@ class BalanceParams(Record):
         alpha_law: ``beta_gamma`` (§4.2, the paper's) or ``geometric`` (eq. 16).
         lam: λ < 0 of §4.2, convergence of α to 1 near the SP boundary.
         alpha_blend: β band where α's two branches are blended (0: the paper's law exactly).
+        mode: ``legacy`` (the controller before issue 13: the step's desired ICP is eq. (7)'s
+            unclipped prediction, the COP held open loop at X_COP,0 during the step, α = the
+            §4.2 law as computed, clipped by ``alpha_split`` to what eq. (1) can realise) or
+            ``issue13`` (the desired ICP is the centre of the clipped step's polygon, the COP
+            follows eq. (10) with the time-to-touchdown gain, α follows the law through
+            ``alpha_rate`` and the hold guard, and the COP is moved to where eq. (1) realises
+            it with that α). ``legacy`` is the default because the shipped QP presets and
+            several MuJoCo checks of the suite fall or fail with ``issue13`` (README).
         plan_cop: the COP :math:`X_{COP,0}` of eq. (7): ``support_sole``, the support sole's
             (inner) point nearest the ICP at t0 — the COP single support can hold during the
             step — or ``t0``, the COP applied at t0 (§3.1's wording; in double support it lies
@@ -82,12 +90,14 @@ class BalanceParams(Record):
         cop_margin: the desired COP is projected onto the SP shrunk by this margin [m], so that
             no foot is asked to press on its very edge (where it starts to tip).
         step_cop_margin: during a step's single support, the desired COP is kept this much
-            further inside the support sole [m] (on top of ``cop_margin``). The closed-loop COP
-            of eq. (10) with the time-to-touchdown gain otherwise sits on the sole's edge through
-            most of the swing once the weight shift has let the ICP run ahead, and in MuJoCo the
-            robot then fell forward after touchdown (paper scenario, pushes x 0.8, with 0 and
-            0.01 m; 500 N x 0.075 s from rest with 0 to 0.02 m); with 0.03–0.04 m both stand
-            (see the README).
+            further inside the support sole [m] (on top of ``cop_margin``); 0 by default, 0.04
+            in the ``alpha_split`` scenarios. The closed-loop COP of eq. (10) with the
+            time-to-touchdown gain sits on the sole's edge through most of the swing once the
+            weight shift has let the ICP run ahead; with ``alpha_split`` (exact inverse dynamics,
+            nothing keeps the foot from tipping) exo12 then fell forward after touchdown (paper
+            scenario x 0.8 with 0 and 0.01 m; 500 N x 0.075 s from rest with 0 to 0.02 m) and
+            stood with 0.03–0.04 m; the QP strategies, whose contact constraints hold the foot,
+            stand with 0 and fell with 0.04 m after the paper scenario's push 3 (see the README).
         trunk_priority: when the trunk moment and the correction force together ask for a COP
             outside the SP, keep the moment and reduce the force (True), or keep the force.
         icp_priority_in_step: during a step, keep the correction force even with
@@ -118,13 +128,14 @@ class BalanceParams(Record):
     alpha_law: Literal["beta_gamma", "geometric"] = "beta_gamma"
     lam: number(lt=0) = -5.0
     alpha_blend: NonNegativeFloat = 0.1
+    mode: Literal["legacy", "issue13"] = "legacy"
     plan_cop: Literal["support_sole", "t0"] = "support_sole"
     alpha_rate: PositiveFloat = 5.0
     alpha_shift_rate: PositiveFloat = 10.0
     alpha_min: number(ge=0, lt=0.5) = 0.1
     alpha_hold_gain: NonNegativeFloat = 2.0
     cop_margin: NonNegativeFloat = 0.01
-    step_cop_margin: NonNegativeFloat = 0.04
+    step_cop_margin: NonNegativeFloat = 0.0
     trunk_priority: Bool = True
     icp_priority_in_step: Bool = True
     kz: NonNegativeFloat = 100.0

@@ -212,10 +212,16 @@ class BalanceController:
         if contacts.touchdown:
             self.layer.finish_step()
         self._stance = contacts.stance
-        # The layer applies α in double support (the weight shift included: full load on the
-        # support leg through its rate limit); once the swing foot is off, all on the support.
-        if contacts.support is not None and contacts.phase is not Phase.WEIGHT_SHIFT:
-            alpha = np.zeros(2)
-            alpha[contacts.support] = 1.0
+        # Once the swing foot is off, all on the support. During the weight shift: with
+        # ``icp.mode: issue13`` the layer moves α to the support leg (its rate limit); in
+        # ``legacy`` the stepping logic's ramp is a floor on the support leg's α.
+        if contacts.support is not None:
+            s = contacts.support
+            alpha = balance.alpha.copy()
+            if contacts.phase is not Phase.WEIGHT_SHIFT:
+                alpha[s] = 1.0
+            elif not balance.alpha_realised:
+                alpha[s] = max(alpha[s], contacts.alpha_min_support)
+            alpha[1 - s] = 1.0 - alpha[s]
             balance = replace(balance, alpha=alpha)
         return balance, contacts

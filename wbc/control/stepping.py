@@ -2,9 +2,10 @@
 
 Phases, with transitions on time and on the measured contact forces:
 
-``double_support`` —(the layer plans a step)→ ``weight_shift`` — the layer moves α to the
-support leg (its rate limit) until the swing foot's *measured* load falls under
-``unload_fraction`` of the weight (no time-out: the foot lifts only once unloaded) →
+``double_support`` —(the layer plans a step)→ ``weight_shift`` — α goes to the support leg
+(a ramp over ``shift_time`` as a floor, or the layer's rate limit with ``icp.mode: issue13``)
+until the swing foot's *measured* load falls under ``unload_fraction`` of the weight (or, with
+``liftoff_timeout``, ``shift_time`` passes) →
 ``swing`` — the swing sole follows a :class:`SwingTrajectory` to the planned location; once
 past ``early_touchdown`` of the swing, a measured load above ``touchdown_force`` lands it →
 ``landing`` — the sole is pressed down slowly until that load is measured (or ``landing_time``
@@ -95,8 +96,9 @@ class SteppingLogic:
         stance_single = (support == 0, support == 1)
 
         if self.phase is Phase.WEIGHT_SHIFT:
+            ramp = min(1.0, (t - self._t_phase) / p.shift_time)
             unloaded = normal_force[swing] < p.unload_fraction * self.weight
-            if unloaded:
+            if unloaded or (p.liftoff_timeout and ramp >= 1.0):
                 end = np.array([plan.step_location[0], plan.step_location[1], 0.0])
                 # The swing sole lands parallel to the support sole (the step planner keeps its
                 # box in the support foot's frame); without a yaw target it drifted by ~45°.
@@ -108,7 +110,9 @@ class SteppingLogic:
                 )
                 self._enter(Phase.SWING, t)
             else:
-                return ContactPlan(Phase.WEIGHT_SHIFT, (True, True), 1.0, support, None)
+                return ContactPlan(
+                    Phase.WEIGHT_SHIFT, (True, True), 0.5 + 0.5 * ramp, support, None
+                )
 
         traj = self._trajectory
         if traj is None:

@@ -29,12 +29,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wbc.balance.contact_plan import ContactPlan
+from wbc.balance.contact_plan import ContactPlan, Phase
+from wbc.balance.geometry import alpha_interval
 from wbc.balance.layer import BalanceOutput
 from wbc.balance.polygon import ConvexPolygon
 from wbc.config.tasks import SwingFootTaskParams
 from wbc.distribution.contact_dynamics import ContactTorqueMap
-from wbc.distribution.cop_allocation import allocate_cops, cop_of_wrench
+from wbc.distribution.cop_allocation import allocate_cops, cop_of_wrench, realizable_alpha_range
 from wbc.distribution.foot_motion import STANCE_HOLD_GAINS, desired_foot_accelerations
 from wbc.distribution.strategy import StrategyResult
 from wbc.model.robot_model import RobotModel
@@ -85,6 +86,8 @@ class AlphaSplit:
 
     swing_gains: FootGains = field(default_factory=lambda: FootGains.of(SwingFootTaskParams()))
     hold_gains: FootGains = STANCE_HOLD_GAINS
+    realizable_alpha: bool = True
+    min_alpha: float = 0.1
     name: str = "alpha_split"
     _torque_map: ContactTorqueMap | None = field(default=None, init=False, repr=False)
 
@@ -94,6 +97,23 @@ class AlphaSplit:
         """Joint torques (see module docstring)."""
         alpha = np.where(contacts.stance, balance.alpha, 0.0)
         soles = list(balance.soles_inner)
+        double = all(contacts.stance)
+        legacy = not balance.alpha_realised
+        if legacy and double and self.realizable_alpha and contacts.phase is Phase.DOUBLE_SUPPORT:
+            inner = balance.sp_inner if balance.sp_inner is not None else balance.sp
+            target = inner.project(cop_of_wrench(balance.w_act, model.com))
+            geometry = balance.geometry
+            interval = (
+                alpha_interval(geometry.alpha_facets, target)
+                if geometry is not None
+                else realizable_alpha_range(target, soles[0], soles[1])
+            )
+            if interval is not None:
+                alpha[0] = min(interval[1], max(interval[0], alpha[0]))
+            # Keep a load on both feet in double support: an unloaded stance foot has no
+            # friction to hold it (one slid 12 cm in MuJoCo after a step).
+            alpha[0] = min(1.0 - self.min_alpha, max(self.min_alpha, alpha[0]))
+            alpha[1] = 1.0 - alpha[0]
         sole_positions = model.sole_positions
         wrenches = foot_wrenches_from_com_wrench(
             balance.w_act, alpha, model.com, sole_positions, soles

@@ -212,13 +212,16 @@ class BalanceController:
         if contacts.touchdown:
             self.layer.finish_step()
         self._stance = contacts.stance
-        alpha = balance.alpha.copy()
+        # Once the swing foot is off, all on the support. During the weight shift: with
+        # ``icp.mode: closed_loop`` the layer moves α to the support leg (its rate limit); in
+        # ``open_loop`` the stepping logic's ramp is a floor on the support leg's α.
         if contacts.support is not None:
             s = contacts.support
-            if contacts.phase is Phase.WEIGHT_SHIFT:
-                alpha[s] = max(alpha[s], contacts.alpha_min_support)
-            else:
+            alpha = balance.alpha.copy()
+            if contacts.phase is not Phase.WEIGHT_SHIFT:
                 alpha[s] = 1.0
+            elif not balance.alpha_realised:
+                alpha[s] = max(alpha[s], contacts.alpha_min_support)
             alpha[1 - s] = 1.0 - alpha[s]
             balance = replace(balance, alpha=alpha)
         return balance, contacts

@@ -2,8 +2,10 @@
 
 Phases, with transitions on time and on the measured contact forces:
 
-``double_support`` —(the layer plans a step)→ ``weight_shift`` — α is ramped to the support leg
-until the swing foot's measured load falls under ``unload_force`` (or ``shift_time`` passes) →
+``double_support`` —(the layer plans a step)→ ``weight_shift`` — α goes to the support leg
+(a ramp over ``shift_time`` as a floor, or the layer's rate limit with ``icp.mode: closed_loop``)
+until the swing foot's *measured* load falls under ``unload_fraction`` of the weight (or, with
+``liftoff_timeout``, ``shift_time`` passes) →
 ``swing`` — the swing sole follows a :class:`SwingTrajectory` to the planned location; once
 past ``early_touchdown`` of the swing, a measured load above ``touchdown_force`` lands it →
 ``landing`` — the sole is pressed down slowly until that load is measured (or ``landing_time``
@@ -96,7 +98,7 @@ class SteppingLogic:
         if self.phase is Phase.WEIGHT_SHIFT:
             ramp = min(1.0, (t - self._t_phase) / p.shift_time)
             unloaded = normal_force[swing] < p.unload_fraction * self.weight
-            if unloaded or ramp >= 1.0:
+            if unloaded or (p.liftoff_timeout and ramp >= 1.0):
                 end = np.array([plan.step_location[0], plan.step_location[1], 0.0])
                 # The swing sole lands parallel to the support sole (the step planner keeps its
                 # box in the support foot's frame); without a yaw target it drifted by ~45°.

@@ -78,10 +78,10 @@ class AlphaSplit:
     Attributes:
         swing_gains: swing-foot tracking gains (acceleration level).
         hold_gains: stance-foot drift correction gains (acceleration level).
-        realizable_alpha: limit α to the range where eq. (1) can realise the desired COP (the
-            per-foot COPs are kept ``cop_margin`` inside the sole edges, see the layer).
-        min_alpha: smallest share of each foot in double support (outside a step's weight
-            shift), so that no stance foot is unloaded.
+
+    The α applied is the layer's (the §4.2 law through its rate limit, each foot's share kept
+    at least ``icp.alpha_min`` in double support), and the layer has already moved the desired
+    COP to where eq. (1) can realise it with that α: the split applies both as they are.
     """
 
     swing_gains: FootGains = field(default_factory=lambda: FootGains.of(SwingFootTaskParams()))
@@ -98,7 +98,9 @@ class AlphaSplit:
         alpha = np.where(contacts.stance, balance.alpha, 0.0)
         soles = list(balance.soles_inner)
         double = all(contacts.stance)
-        if double and self.realizable_alpha and contacts.phase is Phase.DOUBLE_SUPPORT:
+        open_loop = not balance.alpha_realised
+        in_double_support = contacts.phase is Phase.DOUBLE_SUPPORT
+        if open_loop and double and self.realizable_alpha and in_double_support:
             inner = balance.sp_inner if balance.sp_inner is not None else balance.sp
             target = inner.project(cop_of_wrench(balance.w_act, model.com))
             geometry = balance.geometry

@@ -160,6 +160,11 @@ class BalanceLayer:
         self._t_last = None
         self.geometry.reset()
 
+    def adapt_plan(self, plan: StepPlan) -> None:
+        """Replace the held step plan by its adaptation (same t0 and support; a new location,
+        touchdown time and desired ICP: :meth:`wbc.control.stepping.SteppingLogic.adapt`)."""
+        self.plan = plan
+
     def finish_step(self) -> None:
         """Touchdown: release :math:`t_0` and the step location (end of §3.1's hold)."""
         self.plan = None

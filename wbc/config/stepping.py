@@ -3,6 +3,8 @@ scenario's ``controller.stepping``."""
 
 from __future__ import annotations
 
+from typing import Literal
+
 from wbc.config.fields import Bool, PositiveFloat, Record, number
 
 __all__ = ["SteppingParams"]
@@ -27,6 +29,16 @@ class SteppingParams(Record):
         touchdown_height: ... and only with the sole origin this close to the ground [m].
         landing_time: longest landing phase [s].
         landing_speed: downward sole speed while landing [m/s].
+        adaptation: ``none`` (the paper's plan: the step fixed at t0 until touchdown) or
+            ``icp``: every tick of the weight shift and the swing, the step's location and
+            touchdown time are updated from the measured ICP
+            (:func:`wbc.balance.step_adaptation.adapt_step`), the swing sent to the new point
+            (:class:`wbc.balance.swing.RetargetedSwing`) and the layer's desired ICP moved to the
+            new polygon's centre.
+        adaptation_min_swing: with ``icp``, the shortest swing (lift-off to touchdown) the
+            adaptation may shorten a step to [s].
+        adaptation_threshold: ... the swing is sent to a new point only when it moves by more
+            than this [m] or the touchdown by more than this many seconds ×1 m/s (1 mm: 1 ms).
     """
 
     shift_time: PositiveFloat = 0.12
@@ -39,3 +51,6 @@ class SteppingParams(Record):
     touchdown_height: PositiveFloat = 0.01
     landing_time: PositiveFloat = 0.3
     landing_speed: PositiveFloat = 0.2
+    adaptation: Literal["none", "icp"] = "none"
+    adaptation_min_swing: PositiveFloat = 0.25
+    adaptation_threshold: PositiveFloat = 0.001

@@ -205,6 +205,23 @@ class BalanceController:
         balance = self.layer.update(
             t, model.com, model.vcom, feet, model.base_rotation, model.base_omega_world
         )
+        plan = self.layer.plan
+        if plan is not None and self.stepping.params.adaptation != "none":
+            s = plan.support
+            cop = balance.soles_inner[s].project(balance.cop_d) if balance.soles_inner else None
+            adapted = self.stepping.adapt(
+                t,
+                plan,
+                balance.icp,
+                balance.cop_d if cop is None else cop,
+                balance.omega0,
+                feet.centers_xy[s],
+                float(feet.yaw[s]),
+                self.layer.params.step_limits,
+            )
+            if adapted is not plan:
+                self.layer.adapt_plan(adapted)
+                balance = replace(balance, plan=adapted, icp_d=adapted.icp_target)
         sole_positions = model.sole_positions.copy()
         contacts = self.stepping.update(
             t, self.layer.plan, measurement.foot_normal_forces, sole_positions, feet.yaw

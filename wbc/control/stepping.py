@@ -6,7 +6,8 @@ Phases, with transitions on time and on the measured contact forces:
 (a ramp over ``shift_time`` as a floor, or the layer's rate limit with ``icp.mode: closed_loop``)
 until the swing foot's *measured* load falls under ``unload_fraction`` of the weight (or, with
 ``liftoff_timeout``, ``shift_time`` passes) →
-``swing`` — the swing sole follows a :class:`SwingTrajectory` to the planned location; once
+``swing`` — the swing sole follows a :class:`SwingTrajectory` to the planned location (with
+``adaptation: icp`` re-aimed each tick from the measured ICP, :meth:`SteppingLogic.adapt`); once
 past ``early_touchdown`` of the swing, a measured load above ``touchdown_force`` lands it →
 ``landing`` — the sole is pressed down slowly until that load is measured (or ``landing_time``
 passes) → ``double_support`` on the new feet, and the layer releases its plan.
@@ -14,13 +15,16 @@ passes) → ``double_support`` on the new feet, and the layer releases its plan.
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
 
 from wbc.balance.contact_plan import ContactPlan, Phase, SwingTarget
+from wbc.balance.step_adaptation import adapt_step
 from wbc.balance.step_planner import StepPlan
-from wbc.balance.swing import SwingTrajectory
+from wbc.balance.swing import RetargetedSwing, SwingTrajectory
+from wbc.config.balance import StepLimits
 from wbc.config.stepping import SteppingParams
 from wbc.exceptions import WbcError
 
@@ -40,7 +44,7 @@ class SteppingLogic:
         self.params = params or SteppingParams()
         self.phase = Phase.DOUBLE_SUPPORT
         self._t_phase = 0.0
-        self._trajectory: SwingTrajectory | None = None
+        self._trajectory: SwingTrajectory | RetargetedSwing | None = None
         self._landing_start: np.ndarray | None = None
         self._swing_yaw = 0.0
         self.steps_taken = 0
@@ -52,6 +56,65 @@ class SteppingLogic:
         self._trajectory = None
         self.steps_taken = 0
         self.anchors = None
+
+    def adapt(
+        self,
+        t: float,
+        plan: StepPlan,
+        icp_xy: np.ndarray,
+        cop_xy: np.ndarray,
+        w0: float,
+        support_xy: np.ndarray,
+        support_yaw: float,
+        limits: StepLimits,
+    ) -> StepPlan:
+        """With ``adaptation: icp``, ``plan`` updated from the measured ICP during the weight
+        shift and the swing (:func:`~wbc.balance.step_adaptation.adapt_step`), the swing sent
+        to the new point; ``plan`` itself otherwise, or when the step moves by less than
+        ``adaptation_threshold``.
+
+        Args:
+            t: time [s].
+            plan: the layer's step plan.
+            icp_xy: measured ICP (2,) [m]; cop_xy: the support sole's COP (2,) [m].
+            w0: LIP frequency [1/s].
+            support_xy: support sole centre (2,) [m]; support_yaw: its yaw [rad].
+            limits: the reachable step box.
+        """
+        p = self.params
+        if p.adaptation == "none" or self.phase not in (Phase.WEIGHT_SHIFT, Phase.SWING):
+            return plan
+        traj = self._trajectory
+        if self.phase is Phase.SWING and traj is not None:
+            t_nominal, t_earliest = plan.t_touchdown, traj.t_start + p.adaptation_min_swing
+            t_nominal = max(t_nominal, traj.t_start + traj.duration)
+        else:  # not lifted yet: the swing starts now at the earliest
+            t_nominal = max(plan.t_touchdown, t + p.swing_duration)
+            t_earliest = t + p.adaptation_min_swing
+        update = adapt_step(
+            t,
+            icp_xy,
+            cop_xy,
+            w0,
+            t_nominal,
+            t_earliest,
+            support_xy,
+            support_yaw,
+            plan.swing,
+            limits,
+        )
+        moved = math.hypot(*(update.location - plan.step_location))
+        if max(moved, abs(update.t_touchdown - plan.t_touchdown)) <= p.adaptation_threshold:
+            return plan
+        if self.phase is Phase.SWING and traj is not None:
+            self._trajectory = RetargetedSwing.of(traj, t, update.location, update.t_touchdown)
+        return replace(
+            plan,
+            step_location=update.location,
+            t_touchdown=update.t_touchdown,
+            icp_target=update.centre,
+            icp_predicted=update.icp_touchdown,
+        )
 
     def update(
         self,
@@ -103,8 +166,10 @@ class SteppingLogic:
                 # The swing sole lands parallel to the support sole (the step planner keeps its
                 # box in the support foot's frame); without a yaw target it drifted by ~45°.
                 self._swing_yaw = float(sole_yaws[support])
-                # Land when eq. (7) brings the ICP to the planned polygon centre, if time allows.
-                duration = max(p.swing_duration, plan.t_touchdown - t)
+                # Land when eq. (7) brings the ICP to the planned polygon centre, if time allows
+                # (an adapted plan may ask for a swing down to ``adaptation_min_swing``).
+                shortest = p.adaptation_min_swing if p.adaptation == "icp" else p.swing_duration
+                duration = max(shortest, plan.t_touchdown - t)
                 self._trajectory = SwingTrajectory(
                     sole_positions[swing].copy(), end, t, duration, p.swing_height
                 )

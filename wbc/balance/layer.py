@@ -177,8 +177,10 @@ class BalanceLayer:
         feet: FeetState,
         trunk_rotation: np.ndarray,
         trunk_omega_world: np.ndarray,
+        may_step: bool = True,
     ) -> BalanceOutput:
-        """One tick of the layer (see module docstring)."""
+        """One tick of the layer (see module docstring); ``may_step`` False: no new step is
+        planned in case 3 (the ICP is brought back toward the SZ as in case 2)."""
         p = self.params
         if self.z_ref is None:
             self.z_ref = float(com[2])
@@ -189,7 +191,7 @@ class BalanceLayer:
         soles_inner, sp_inner = geometry.soles_inner, geometry.sp_inner
         case = classify(xi, sp, sz)
         double = all(feet.stance)
-        if self.plan is None and case is BalanceCase.OUTSIDE_SP and double:
+        if self.plan is None and case is BalanceCase.OUTSIDE_SP and double and may_step:
             support = int(np.argmin(np.linalg.norm(feet.centers_xy - xi, axis=1)))
             # X_COP,0 of eq. (7): the support sole's point nearest the ICP (what the single
             # support can hold), or the COP applied at t0 (the last tick's), ``plan_cop``.

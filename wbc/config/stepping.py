@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from wbc.config.fields import Bool, PositiveFloat, Record, number
+from wbc.config.fields import Bool, PositiveFloat, PositiveInt, Record, number
 
 __all__ = ["SteppingParams"]
 
@@ -39,6 +39,10 @@ class SteppingParams(Record):
             adaptation may shorten a step to [s].
         adaptation_threshold: ... the swing is sent to a new point only when it moves by more
             than this [m] or the touchdown by more than this many seconds ×1 m/s (1 mm: 1 ms).
+        max_steps: most steps in a row: once that many touchdowns came without the robot
+            back at rest in between (double support, no step planned, the ICP inside the
+            support polygon), no new step is planned and the ICP is brought back toward the
+            SZ as in case 2; None: no limit (a step is planned whenever the ICP leaves the SP).
     """
 
     shift_time: PositiveFloat = 0.12
@@ -54,3 +58,4 @@ class SteppingParams(Record):
     adaptation: Literal["none", "icp"] = "none"
     adaptation_min_swing: PositiveFloat = 0.25
     adaptation_threshold: PositiveFloat = 0.001
+    max_steps: PositiveInt | None = None

@@ -20,6 +20,7 @@ from dataclasses import replace
 import numpy as np
 import pinocchio as pin
 
+from wbc.balance.cases import BalanceCase
 from wbc.balance.contact_plan import ContactPlan, Phase
 from wbc.balance.layer import BalanceLayer, BalanceOutput, FeetState
 from wbc.balance.support import sole_corners_local
@@ -202,9 +203,22 @@ class BalanceController:
         model = self.model
         feet = self.feet_state()
         t = measurement.t
+        stepping = self.stepping
         balance = self.layer.update(
-            t, model.com, model.vcom, feet, model.base_rotation, model.base_omega_world
+            t,
+            model.com,
+            model.vcom,
+            feet,
+            model.base_rotation,
+            model.base_omega_world,
+            stepping.may_step,
         )
+        if (
+            self.layer.plan is None
+            and all(feet.stance)
+            and balance.case is not BalanceCase.OUTSIDE_SP
+        ):
+            stepping.steps_in_row = 0  # at rest again: ``max_steps`` counts afresh
         plan = self.layer.plan
         if plan is not None and self.stepping.params.adaptation != "none":
             s = plan.support

@@ -48,6 +48,8 @@ class SteppingLogic:
         self._landing_start: np.ndarray | None = None
         self._swing_yaw = 0.0
         self.steps_taken = 0
+        #: touchdowns since the robot was last at rest (see ``max_steps``)
+        self.steps_in_row = 0
         self.anchors: np.ndarray | None = None
 
     def reset(self) -> None:
@@ -55,7 +57,14 @@ class SteppingLogic:
         self.phase = Phase.DOUBLE_SUPPORT
         self._trajectory = None
         self.steps_taken = 0
+        self.steps_in_row = 0
         self.anchors = None
+
+    @property
+    def may_step(self) -> bool:
+        """A new step may be planned: fewer than ``max_steps`` steps in a row so far."""
+        limit = self.params.max_steps
+        return limit is None or self.steps_in_row < limit
 
     def adapt(
         self,
@@ -215,4 +224,5 @@ class SteppingLogic:
         self._enter(Phase.DOUBLE_SUPPORT, t)
         self._trajectory = None
         self.steps_taken += 1
+        self.steps_in_row += 1
         return ContactPlan(Phase.DOUBLE_SUPPORT, (True, True), 0.0, None, None, touchdown=True)

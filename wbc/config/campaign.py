@@ -28,9 +28,9 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
-from pydantic import Field, PrivateAttr, ValidationInfo, field_validator, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from wbc.config.fields import (
     Fraction,
@@ -45,9 +45,9 @@ from wbc.config.fields import (
     expect,
     number,
 )
+from wbc.config.file_record import FileRecord
 from wbc.config.strategies import resolve_solver_name
 from wbc.config.validation import load_file
-from wbc.config.yaml_source import ConfigSource
 
 __all__ = [
     "STRATEGIES",
@@ -293,7 +293,7 @@ class Axes(Record):
         return self
 
 
-class Campaign(Record):
+class Campaign(FileRecord):
     """A complete campaign file (``name`` defaults to the file stem).
 
     Attributes:
@@ -317,6 +317,8 @@ class Campaign(Record):
             the run's configuration hash).
     """
 
+    kind: ClassVar[str] = "campaign"
+
     name: Name
     robot: Name = "exo12"
     presets: Name = ".."
@@ -334,12 +336,6 @@ class Campaign(Record):
     condition: Condition = Field(default_factory=Condition)
     axes: Axes = Field(default_factory=Axes)
     seed: NonNegativeInt = 0
-    _source: ConfigSource | None = PrivateAttr(default=None)
-
-    @property
-    def source(self) -> ConfigSource:
-        """The file this campaign was read from (``<campaign NAME>`` if built in code)."""
-        return self._source or ConfigSource(Path(f"<campaign {self.name}>"), {})
 
     @property
     def presets_dir(self) -> Path:
@@ -361,27 +357,9 @@ class Campaign(Record):
                     out.append(changed)
         return tuple(out)
 
-    @model_validator(mode="before")
-    @classmethod
-    def _default_name(cls, data: Any, info: ValidationInfo) -> Any:
-        """Use the file stem as the name when the file gives none."""
-        source = (info.context or {}).get("source")
-        if isinstance(data, dict) and "name" not in data and isinstance(source, ConfigSource):
-            return {"name": source.path.stem, **data}
-        return data
-
-    @field_validator("robot")
-    @classmethod
-    def _check_robot(cls, value: str, info: ValidationInfo) -> str:
-        """Accept only the context's ``robots`` when given."""
-        robots = (info.context or {}).get("robots")
-        if robots is not None and value not in robots:
-            raise config_value_error(f"{value!r} is not a robot", allowed=robots)
-        return value
-
     @model_validator(mode="after")
-    def _check_and_attach_source(self, info: ValidationInfo) -> Campaign:
-        """Distinct strategy labels; remember the source file."""
+    def _distinct_labels(self) -> Campaign:
+        """Distinct strategy labels."""
         seen: list[str] = []
         for index, entry in enumerate(self.strategies):
             if entry.label in seen:
@@ -389,9 +367,6 @@ class Campaign(Record):
                     f"{entry.label} is listed twice", key_path=("strategies", index)
                 )
             seen.append(entry.label)
-        source = (info.context or {}).get("source")
-        if isinstance(source, ConfigSource):
-            self._source = source
         return self
 
 

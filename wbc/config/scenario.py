@@ -21,9 +21,9 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, ClassVar, Literal
 
-from pydantic import Field, PrivateAttr, ValidationInfo, field_validator, model_validator
+from pydantic import Field, ValidationInfo, model_validator
 
 from wbc.config.fields import (
     Bool,
@@ -40,6 +40,7 @@ from wbc.config.fields import (
     number,
     tagged_union,
 )
+from wbc.config.file_record import FileRecord
 from wbc.config.outcome import FallConfig
 from wbc.config.strategies import BalanceControllerConfig, WbcQpConfig
 from wbc.config.validation import load_file
@@ -186,9 +187,11 @@ class LogConfig(Record):
     every: PositiveInt = 1
 
 
-class Scenario(Record):
+class Scenario(FileRecord):
     """A complete scenario file (``name`` defaults to the file stem; ``duration`` [s] after
     settling; every push inside ``[0, duration]``)."""
+
+    kind: ClassVar[str] = "scenario"
 
     name: Name
     robot: Name
@@ -199,30 +202,6 @@ class Scenario(Record):
     pushes: Annotated[tuple[PushConfig, ...], expect("a list of mappings")] = ()
     fall: FallConfig = Field(default_factory=FallConfig)
     log: LogConfig = Field(default_factory=LogConfig)
-    _source: ConfigSource | None = PrivateAttr(default=None)
-
-    @property
-    def source(self) -> ConfigSource:
-        """The file this scenario was read from (``<scenario NAME>`` if built in code)."""
-        return self._source or ConfigSource(Path(f"<scenario {self.name}>"), {})
-
-    @model_validator(mode="before")
-    @classmethod
-    def _default_name(cls, data: Any, info: ValidationInfo) -> Any:
-        """Use the file stem as the name when the file gives none."""
-        source = (info.context or {}).get("source")
-        if isinstance(data, dict) and "name" not in data and isinstance(source, ConfigSource):
-            return {"name": source.path.stem, **data}
-        return data
-
-    @field_validator("robot")
-    @classmethod
-    def _check_robot(cls, value: str, info: ValidationInfo) -> str:
-        """Accept only the context's ``robots`` when given."""
-        robots = (info.context or {}).get("robots")
-        if robots is not None and value not in robots:
-            raise config_value_error(f"{value!r} is not a robot", allowed=robots)
-        return value
 
     @model_validator(mode="after")
     def _check_ticks(self, info: ValidationInfo) -> Scenario:
@@ -283,8 +262,8 @@ class Scenario(Record):
         return self
 
     @model_validator(mode="after")
-    def _check_pushes_and_attach_source(self, info: ValidationInfo) -> Scenario:
-        """Keep every push window inside ``[0, duration]``; remember the source file."""
+    def _check_pushes(self) -> Scenario:
+        """Keep every push window inside ``[0, duration]``."""
         for index, push in enumerate(self.pushes):
             if push.end > self.duration + _TIME_TOLERANCE:
                 raise config_value_error(
@@ -292,9 +271,6 @@ class Scenario(Record):
                     f"duration {self.duration:g} s",
                     key_path=("pushes", index, "start"),
                 )
-        source = (info.context or {}).get("source")
-        if isinstance(source, ConfigSource):
-            self._source = source
         return self
 
 

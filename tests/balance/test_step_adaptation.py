@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from wbc.balance.step_adaptation import adapt_step, clip_step
-from wbc.balance.step_planner import plan_step
+from wbc.balance.step_adaptation import adapt_step
+from wbc.balance.step_planner import clip_step, plan_step
 from wbc.config.balance import StepLimits
 
 W0 = math.sqrt(9.81 / 0.9)

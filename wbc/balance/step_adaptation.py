@@ -28,9 +28,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from wbc.balance.lip import icp_extrapolate
+from wbc.balance.step_planner import clip_step
 from wbc.config.balance import StepLimits
 
-__all__ = ["StepUpdate", "adapt_step", "clip_step"]
+__all__ = ["StepUpdate", "adapt_step"]
 
 
 @dataclass(frozen=True)
@@ -51,27 +52,6 @@ class StepUpdate:
     icp_touchdown: np.ndarray
     centre: np.ndarray
     error: float
-
-
-def clip_step(
-    ideal_xy: np.ndarray,
-    support_xy: np.ndarray,
-    support_yaw: float,
-    swing: int,
-    limits: StepLimits,
-) -> np.ndarray:
-    """``ideal_xy`` clipped to the step box of the support foot (its ground frame): forward
-    offset in ``[-max_backward, max_forward]``, lateral separation on the swing foot's side
-    (left foot at +y of the right one) in ``[min_width, max_width]`` [m] (2,)."""
-    c, s = math.cos(support_yaw), math.sin(support_yaw)
-    dx, dy = float(ideal_xy[0] - support_xy[0]), float(ideal_xy[1] - support_xy[1])
-    forward, lateral = c * dx + s * dy, -s * dx + c * dy
-    side = 1.0 if swing == 0 else -1.0
-    forward = min(max(forward, -limits.max_backward), limits.max_forward)
-    lateral = side * min(max(side * lateral, limits.min_width), limits.max_width)
-    return np.array(
-        [support_xy[0] + c * forward - s * lateral, support_xy[1] + s * forward + c * lateral]
-    )
 
 
 def adapt_step(

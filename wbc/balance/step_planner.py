@@ -29,6 +29,7 @@ Choices, following §3.1 where it speaks:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,7 +37,7 @@ import numpy as np
 from wbc.balance.lip import icp_extrapolate
 from wbc.config.balance import StepLimits
 
-__all__ = ["StepPlan", "plan_step"]
+__all__ = ["StepPlan", "clip_step", "plan_step"]
 
 
 @dataclass(frozen=True)
@@ -70,6 +71,27 @@ class StepPlan:
     t_touchdown: float
 
 
+def clip_step(
+    ideal_xy: np.ndarray,
+    support_xy: np.ndarray,
+    support_yaw: float,
+    swing: int,
+    limits: StepLimits,
+) -> np.ndarray:
+    """``ideal_xy`` clipped to the step box of the support foot (its ground frame): forward
+    offset in ``[-max_backward, max_forward]``, lateral separation on the swing foot's side
+    (left foot at +y of the right one) in ``[min_width, max_width]`` [m] (2,)."""
+    c, s = math.cos(support_yaw), math.sin(support_yaw)
+    dx, dy = float(ideal_xy[0] - support_xy[0]), float(ideal_xy[1] - support_xy[1])
+    forward, lateral = c * dx + s * dy, -s * dx + c * dy
+    side = 1.0 if swing == 0 else -1.0
+    forward = min(max(forward, -limits.max_backward), limits.max_forward)
+    lateral = side * min(max(side * lateral, limits.min_width), limits.max_width)
+    return np.array(
+        [support_xy[0] + c * forward - s * lateral, support_xy[1] + s * forward + c * lateral]
+    )
+
+
 def plan_step(
     t0: float,
     icp_t0: np.ndarray,
@@ -97,13 +119,7 @@ def plan_step(
     swing = 1 - support
     target = icp_extrapolate(icp_t0, cop_t0, w0, t_s)
     ideal = 2.0 * target - feet_xy[support]
-    c, s = np.cos(support_yaw), np.sin(support_yaw)
-    R = np.array([[c, -s], [s, c]])
-    local = R.T @ (ideal - feet_xy[support])
-    side = 1.0 if swing == 0 else -1.0  # the left foot stands at +y of the right one
-    local[0] = np.clip(local[0], -limits.max_backward, limits.max_forward)
-    local[1] = side * np.clip(side * local[1], limits.min_width, limits.max_width)
-    location = feet_xy[support] + R @ local
+    location = clip_step(ideal, feet_xy[support], support_yaw, swing, limits)
     return StepPlan(
         t0=t0,
         support=support,

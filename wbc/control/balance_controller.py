@@ -222,12 +222,13 @@ class BalanceController:
         plan = self.layer.plan
         if plan is not None and self.stepping.params.adaptation != "none":
             s = plan.support
-            cop = balance.soles_inner[s].project(balance.cop_d) if balance.soles_inner else None
+            # the COP the support sole applies: the commanded one, inside that sole
+            cop = balance.soles_inner[s].project(balance.cop_d)
             adapted = self.stepping.adapt(
                 t,
                 plan,
                 balance.icp,
-                balance.cop_d if cop is None else cop,
+                cop,
                 balance.omega0,
                 feet.centers_xy[s],
                 float(feet.yaw[s]),

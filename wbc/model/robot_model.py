@@ -32,7 +32,8 @@ class RobotModel:
         com: centre of mass, world (3,) [m].
         vcom: COM velocity, world (3,) [m/s].
         J_com: COM Jacobian (3, nv).
-        sole_placements_world: sole frame placements (pin.SE3), foot order.
+        sole_placements_world: sole frame placements (pin.SE3), foot order (built at the first
+            use after an update).
         sole_positions: their origins, world (n_feet, 3) [m].
         sole_rotations: their orientations, sole to world (n_feet, 3, 3).
         J_soles: sole Jacobians, LOCAL_WORLD_ALIGNED, shape (n_feet, 6, nv).
@@ -53,6 +54,10 @@ class RobotModel:
         actuated_q: q indices of the actuated joints, controller order (nj,).
         leg_v: per foot, the v indices of its leg's joints.
         leg_joint_index: per foot, the same joints' positions in controller order.
+
+    The arrays are written in place by each update (``base_rotation``, ``base_omega_world`` and
+    ``sole_placements_world`` are new objects); M, h, vcom, J_com and A_G are Pinocchio's own
+    (views of ``data``, which only :meth:`update` runs the dynamics in).
     """
 
     def __init__(self, robot: Robot) -> None:
@@ -88,31 +93,38 @@ class RobotModel:
         if not self.model.existFrame(base_body, pin.FrameType.BODY):
             raise ModelError(f"{robot.name}: Pinocchio model has no base body frame {base_body!r}")
         self.base_frame_id = self.model.getFrameId(base_body, pin.FrameType.BODY)
+        n_feet = len(SOLE_FRAMES)
         self.J_base = np.zeros((6, self.nv))
         self.base_drift = np.zeros(6)
-        self.A_G = np.zeros((6, self.nv))
         self.A_G_drift = np.zeros(6)
         self.com_drift = np.zeros(3)
+        self._inv_mass = 1.0 / self.mass
         #: viscous damping of the actuated joints [N m s/rad] (read by Pinocchio from the model)
         self.joint_damping = np.asarray(self.model.damping)[self.actuated_v].copy()
-        self.J_soles = np.zeros((len(SOLE_FRAMES), 6, self.nv))
-        self.sole_drifts = np.zeros((len(SOLE_FRAMES), 6))
-        self.sole_twists = np.zeros((len(SOLE_FRAMES), 6))
-        self.sole_positions = np.zeros((len(SOLE_FRAMES), 3))
-        self.sole_rotations = np.zeros((len(SOLE_FRAMES), 3, 3))
+        self.J_soles = np.zeros((n_feet, 6, self.nv))
+        self.sole_drifts = np.zeros((n_feet, 6))
+        self.sole_twists = np.zeros((n_feet, 6))
+        # Sole placements as homogeneous matrices (n_feet, 4, 4): one copy out of Pinocchio per
+        # sole; the positions and rotations are views of it.
+        self._sole_homogeneous = np.zeros((n_feet, 4, 4))
+        self.sole_positions = self._sole_homogeneous[:, :3, 3]
+        self.sole_rotations = self._sole_homogeneous[:, :3, :3]
+        self._sole_placements: list[pin.SE3] | None = []
         self._zero_a = np.zeros(self.nv)
         self.q = pin.neutral(self.model)
         self.v = np.zeros(self.nv)
         self.base_rotation = np.eye(3)
         self.base_omega_world = np.zeros(3)
-        self.M = np.zeros((self.nv, self.nv))
-        self.h = np.zeros(self.nv)
         self.com = np.zeros(3)
-        self.vcom = np.zeros(3)
-        self.J_com = np.zeros((3, self.nv))
-        self.sole_placements_world: list[pin.SE3] = []
+        # Read in place from Pinocchio's data (views, written by computeAllTerms only; the
+        # zero-acceleration pass below leaves them as they are, but not data.com, copied).
+        self.h: np.ndarray = self.data.nle
+        self.vcom: np.ndarray = self.data.vcom[0]
+        self.J_com: np.ndarray = self.data.Jcom
+        self.A_G: np.ndarray = self.data.Ag  # ccrba: Ag about the COM, world axes
         # computeAllTerms gives the whole, bitwise symmetric M in Pinocchio 4 (checked here at a
-        # random state); otherwise the lower triangle is copied from the upper one each tick.
+        # random state): M is then data.M itself; otherwise a copy whose lower triangle is
+        # copied from the upper one each tick.
         rng = np.random.default_rng(0)
         q_test = pin.randomConfiguration(
             self.model, -np.ones(self.model.nq), np.ones(self.model.nq)
@@ -120,6 +132,22 @@ class RobotModel:
         pin.computeAllTerms(self.model, self.data, q_test, rng.normal(size=self.nv))
         symmetric = np.array_equal(self.data.M, self.data.M.T)
         self._lower = None if symmetric else np.tril_indices(self.nv, -1)
+        self.M: np.ndarray = self.data.M if symmetric else np.zeros((self.nv, self.nv))
+        for read_in_place in (self.M, self.h, self.vcom, self.J_com, self.A_G):
+            read_in_place[...] = 0.0  # valid after update(), as every attribute
+
+    @property
+    def sole_placements_world(self) -> list[pin.SE3]:
+        """Sole frame placements (pin.SE3), foot order, built from :attr:`sole_positions` and
+        :attr:`sole_rotations` at the first use after an :meth:`update` (empty before the
+        first)."""
+        placements = self._sole_placements
+        if placements is None:
+            placements = self._sole_placements = [
+                pin.SE3(rotation, position)
+                for rotation, position in zip(self.sole_rotations, self.sole_positions, strict=True)
+            ]
+        return placements
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Recompute every cached quantity at (q, v) in one Pinocchio pass."""
@@ -128,38 +156,32 @@ class RobotModel:
         self.v[:] = v
         pin.computeAllTerms(model, data, q, v)
         pin.updateFramePlacements(model, data)
-        self.M[:] = data.M
         if self._lower is not None:  # a Pinocchio that fills the upper triangle only
+            self.M[:] = data.M
             self.M[self._lower] = self.M.T[self._lower]
-        self.h[:] = data.nle
         self.com[:] = data.com[0]
-        self.vcom[:] = data.vcom[0]
-        self.J_com[:] = data.Jcom
-        self.A_G[:] = data.Ag  # computeAllTerms runs ccrba: Ag, hg about the COM, world axes
-        self.sole_placements_world = [data.oMf[f] for f in self.sole_frame_ids]
-        for k, placement in enumerate(self.sole_placements_world):
-            self.sole_positions[k] = placement.translation
-            self.sole_rotations[k] = placement.rotation
+        oMf, homogeneous, J_soles = data.oMf, self._sole_homogeneous, self.J_soles
+        frame_jacobian, world_aligned = pin.getFrameJacobian, pin.LOCAL_WORLD_ALIGNED
+        for k, fid in enumerate(self.sole_frame_ids):
+            homogeneous[k] = oMf[fid].homogeneous
+            J_soles[k] = frame_jacobian(model, data, fid, world_aligned)
+        self._sole_placements = None
         self.base_rotation = data.oMi[1].rotation.copy()
         self.base_omega_world = self.base_rotation @ v[3:6]
-        for k, fid in enumerate(self.sole_frame_ids):
-            self.J_soles[k] = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
         base = self.base_frame_id
-        self.J_base[:] = pin.getFrameJacobian(model, data, base, pin.LOCAL_WORLD_ALIGNED)
+        self.J_base[:] = frame_jacobian(model, data, base, world_aligned)
+        np.matmul(J_soles, v, out=self.sole_twists)
         # Drift J̇v of each sole: its classical acceleration at zero joint acceleration.
         pin.forwardKinematics(model, data, q, v, self._zero_a)
+        classical = pin.getFrameClassicalAcceleration
         for k, fid in enumerate(self.sole_frame_ids):
-            self.sole_drifts[k] = pin.getFrameClassicalAcceleration(
-                model, data, fid, pin.LOCAL_WORLD_ALIGNED
-            ).vector
-            self.sole_twists[k] = self.J_soles[k] @ v
-        self.base_drift[:] = pin.getFrameClassicalAcceleration(
-            model, data, base, pin.LOCAL_WORLD_ALIGNED
-        ).vector
+            self.sole_drifts[k] = classical(model, data, fid, world_aligned).vector
+        self.base_drift[:] = classical(model, data, base, world_aligned).vector
         # Same zero-acceleration kinematics: momentum rate at v̇ = 0 (overwrites data.h, data.f,
-        # data.hg, data.com[0] with the same values of hg and COM; all above is already copied).
+        # data.hg, data.com[0] with the same values of hg and COM up to round-off; the COM is
+        # copied above, M, nle, Jcom, Ag and vcom are not written).
         self.A_G_drift[:] = pin.computeCentroidalMomentumTimeVariation(model, data).vector
-        np.multiply(self.A_G_drift[:3], 1.0 / self.mass, out=self.com_drift)
+        np.multiply(self.A_G_drift[:3], self._inv_mass, out=self.com_drift)
 
     def gravity(self, q: np.ndarray) -> np.ndarray:
         """Generalized gravity :math:`g(q)` (nv,)."""

@@ -36,9 +36,9 @@ class ContactTorqueMap:
 
     The constant block :math:`-S^T` is written at construction; each call refills M, h, the sole
     Jacobians and drifts in place and solves the Tikhonov-damped normal equations
-    :math:`(A^T A + W)\\,x = A^T b` by a Cholesky factorisation (LAPACK ``dposv``; the matrix is
-    symmetric positive definite for W > 0 on the torques and a full-column-rank A, and a general
-    solve is used should the factorisation fail).
+    :math:`(A^T A + W)\\,x = A^T b` by a Cholesky factorisation (LAPACK ``dposv``, in place; the
+    matrix is symmetric positive definite for W > 0 on the torques and a full-column-rank A, and
+    a general solve is used should the factorisation fail).
 
     Args:
         model: the robot model whose current state (M, h, sole Jacobians and drifts, v) each
@@ -50,15 +50,25 @@ class ContactTorqueMap:
     def __init__(self, model: RobotModel, n_feet: int, regularization: float = 1e-8) -> None:
         self.model = model
         nv = model.nv
-        self._joints = np.asarray(model.actuated_v)
-        nj = len(self._joints)
+        joints = np.asarray(model.actuated_v)
+        nj = len(joints)
         self.nv, self.nj, self.n_feet = nv, nj, n_feet
-        self._A = np.zeros((nv + 6 * n_feet, nv + nj))
-        self._A[self._joints, nv + np.arange(nj)] = -1.0  # -S^T
+        n = nv + nj
+        self._A = np.zeros((nv + 6 * n_feet, n))
+        self._A[joints, nv + np.arange(nj)] = -1.0  # -S^T
         self._b = np.zeros(nv + 6 * n_feet)
-        self._N = np.zeros((nv + nj, nv + nj))
-        self._rhs = np.zeros(nv + nj)
-        self._diagonal = np.arange(nv, nv + nj), np.arange(nv, nv + nj)
+        self._N = np.zeros((n, n))
+        # Views of the blocks refilled each call: M, the feet's Jacobian rows (n_feet, 6, nv),
+        # the dynamics and the feet's rows of b, and the torques' diagonal of N.
+        self._A_dynamics = self._A[:nv, :nv]
+        self._A_feet = self._A[nv:, :nv].reshape(n_feet, 6, nv)
+        self._b_dynamics = self._b[:nv]
+        self._b_feet = self._b[nv:].reshape(n_feet, 6)
+        self._N_torque_diagonal = self._N.reshape(-1)[nv * (n + 1) :: n + 1]
+        # The plant's viscous joint damping D over all of v (0 on the base) (nv,) [N m s/rad].
+        self._damping_v = np.zeros(nv)
+        self._damping_v[joints] = model.joint_damping
+        self._friction = np.zeros(nv)
         self.regularization = regularization
 
     def solve(
@@ -76,25 +86,30 @@ class ContactTorqueMap:
             foot_accelerations: desired sole accelerations (n, 6), classical,
                 LOCAL_WORLD_ALIGNED; every foot is constrained (stance feet usually to ~0).
         """
-        model, nv, A, b = self.model, self.nv, self._A, self._b
-        joints = self._joints
-        A[:nv, :nv] = model.M
-        np.negative(model.h, out=b[:nv])
-        b[joints] -= model.joint_damping * model.v[joints]  # viscous joint friction of the plant
-        for i in range(self.n_feet):
-            jacobian = model.J_soles[i]
-            if stance[i]:
-                b[:nv] += jacobian.T @ wrenches[i]
-            rows = slice(nv + 6 * i, nv + 6 * i + 6)
-            A[rows, :nv] = jacobian
-            np.subtract(foot_accelerations[i], model.sole_drifts[i], out=b[rows])
+        model, A, b = self.model, self._A, self._b
+        np.copyto(self._A_dynamics, model.M)
+        np.copyto(self._A_feet, model.J_soles)
+        # b_dyn = -h - D v (viscous joint friction of the plant) + Σ_stance J_iᵀ w_i
+        b_dynamics, friction = self._b_dynamics, self._friction
+        np.multiply(self._damping_v, model.v, out=friction)
+        np.negative(model.h, out=b_dynamics)
+        b_dynamics -= friction
+        jacobians = model.J_soles
+        for i, on in enumerate(stance):
+            if on:
+                b_dynamics += jacobians[i].T @ wrenches[i]
+        np.subtract(foot_accelerations, model.sole_drifts, out=self._b_feet)
         # Tikhonov-damped solve: near a singular leg (straight knee) the exact solution asks for
         # unbounded torques; a small weight on the torques keeps them finite there and changes
-        # nothing measurable elsewhere.
+        # nothing measurable elsewhere. N is bitwise symmetric (a syrk): Nᵀ is its Fortran
+        # layout, factorised in place.
         N = np.matmul(A.T, A, out=self._N)
-        N[self._diagonal] += self.regularization
-        np.matmul(A.T, b, out=self._rhs)
-        _, solution, info = lapack.dposv(N, self._rhs)
+        self._N_torque_diagonal += self.regularization
+        rhs = A.T @ b
+        _, solution, info = lapack.dposv(N.T, rhs, overwrite_a=1, overwrite_b=1)
         if info != 0:  # not positive definite (a rank-deficient A): a general solve
-            solution = np.linalg.solve(N, self._rhs)
+            N = A.T @ A
+            N[self.nv :, self.nv :] += self.regularization * np.eye(self.nj)
+            solution = np.linalg.solve(N, A.T @ b)
+        nv = self.nv
         return solution[nv:], solution[:nv]

@@ -25,6 +25,7 @@ A swing leg has :math:`\\alpha = 0`. Torques are not clamped here: the plant's m
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -35,7 +36,11 @@ from wbc.balance.layer import BalanceOutput
 from wbc.balance.polygon import ConvexPolygon
 from wbc.config.tasks import SwingFootTaskParams
 from wbc.distribution.contact_dynamics import ContactTorqueMap
-from wbc.distribution.cop_allocation import allocate_cops, cop_of_wrench, realizable_alpha_range
+from wbc.distribution.cop_allocation import (
+    allocate_cops_xy,
+    cop_of_wrench_xy,
+    realizable_alpha_range,
+)
 from wbc.distribution.foot_motion import STANCE_HOLD_GAINS, desired_foot_accelerations
 from wbc.distribution.strategy import StrategyResult
 from wbc.model.robot_model import RobotModel
@@ -49,26 +54,24 @@ def foot_wrenches_from_com_wrench(
     alpha: np.ndarray,
     com: np.ndarray,
     sole_positions: np.ndarray,
-    soles: list[ConvexPolygon],
+    soles: Sequence[ConvexPolygon],
 ) -> np.ndarray:
     """Per-foot contact wrenches (n, 6) about the sole origins (see module docstring)."""
-    target = cop_of_wrench(w_act, com)
-    cops = allocate_cops(alpha, target, soles)
-    n = len(alpha)
-    out = np.zeros((n, 6))
-    forces = np.outer(alpha, w_act[:3])  # f_i = α_i F_act
-    out[:, :3] = forces
-    cop = np.zeros((n, 3))
-    cop[:, :2] = cops
-    r = cop - sole_positions  # (p_i - o_i) × f_i, written out (n, 3)
-    fx, fy, fz = forces[:, 0], forces[:, 1], forces[:, 2]
-    out[:, 3] = r[:, 1] * fz - r[:, 2] * fy
-    out[:, 4] = r[:, 2] * fx - r[:, 0] * fz
-    out[:, 5] = r[:, 0] * fy - r[:, 1] * fx
-    rc = cop - com  # the yaw moment the COPs' forces already give about the COM
-    yaw_total = w_act[5] - float(np.sum(rc[:, 0] * fy - rc[:, 1] * fx))
-    out[:, 5] += np.asarray(alpha) * yaw_total
-    return out
+    cops = allocate_cops_xy(alpha, cop_of_wrench_xy(w_act, com), soles)
+    fx, fy, fz, _, _, mz = w_act.tolist()
+    cx, cy, _ = com.tolist()
+    shares = np.asarray(alpha, float).tolist()
+    rows = []
+    yaw_of_cops = 0.0  # the yaw moment the COPs' forces already give about the COM
+    for a, (px, py), (ox, oy, oz) in zip(shares, cops, sole_positions.tolist(), strict=True):
+        f_x, f_y, f_z = a * fx, a * fy, a * fz  # f_i = α_i F_act
+        rx, ry, rz = px - ox, py - oy, 0.0 - oz  # (p_i - o_i) × f_i, written out
+        rows.append([f_x, f_y, f_z, ry * f_z - rz * f_y, rz * f_x - rx * f_z, rx * f_y - ry * f_x])
+        yaw_of_cops += (px - cx) * f_y - (py - cy) * f_x
+    yaw_total = mz - yaw_of_cops
+    for a, row in zip(shares, rows, strict=True):
+        row[5] += a * yaw_total
+    return np.array(rows)
 
 
 @dataclass
@@ -95,14 +98,17 @@ class AlphaSplit:
         self, model: RobotModel, balance: BalanceOutput, contacts: ContactPlan
     ) -> StrategyResult:
         """Joint torques (see module docstring)."""
-        alpha = np.where(contacts.stance, balance.alpha, 0.0)
-        soles = list(balance.soles_inner)
-        double = all(contacts.stance)
-        open_loop = not balance.alpha_realised
-        in_double_support = contacts.phase is Phase.DOUBLE_SUPPORT
-        if open_loop and double and self.realizable_alpha and in_double_support:
+        stance = contacts.stance
+        alpha = [a if on else 0.0 for a, on in zip(balance.alpha.tolist(), stance, strict=True)]
+        soles = balance.soles_inner
+        if (
+            not balance.alpha_realised  # open loop
+            and self.realizable_alpha
+            and contacts.phase is Phase.DOUBLE_SUPPORT
+            and all(stance)
+        ):
             inner = balance.sp_inner if balance.sp_inner is not None else balance.sp
-            target = inner.project(cop_of_wrench(balance.w_act, model.com))
+            target = inner.project(cop_of_wrench_xy(balance.w_act, model.com))
             geometry = balance.geometry
             interval = (
                 alpha_interval(geometry.alpha_facets, target)
@@ -115,15 +121,15 @@ class AlphaSplit:
             # friction to hold it (one slid 12 cm in MuJoCo after a step).
             alpha[0] = min(1.0 - self.min_alpha, max(self.min_alpha, alpha[0]))
             alpha[1] = 1.0 - alpha[0]
-        sole_positions = model.sole_positions
+        shares = np.array(alpha)
         wrenches = foot_wrenches_from_com_wrench(
-            balance.w_act, alpha, model.com, sole_positions, soles
+            balance.w_act, shares, model.com, model.sole_positions, soles
         )
         accelerations = desired_foot_accelerations(
             model, contacts, self.hold_gains, self.swing_gains
         )
         torque_map = self._torque_map
         if torque_map is None or torque_map.model is not model:
-            torque_map = self._torque_map = ContactTorqueMap(model, len(contacts.stance))
-        tau, _ = torque_map.solve(contacts.stance, wrenches, accelerations)
-        return StrategyResult(tau=tau, wrench_feet_world=wrenches, alpha=alpha)
+            torque_map = self._torque_map = ContactTorqueMap(model, len(stance))
+        tau, _ = torque_map.solve(stance, wrenches, accelerations)
+        return StrategyResult(tau=tau, wrench_feet_world=wrenches, alpha=shares)

@@ -23,14 +23,26 @@ import quadprog
 from wbc.balance.geometry import alpha_facets, alpha_interval
 from wbc.balance.polygon import ConvexPolygon
 
-__all__ = ["allocate_cops", "cop_of_wrench", "realizable_alpha_range"]
+__all__ = [
+    "allocate_cops",
+    "allocate_cops_xy",
+    "cop_of_wrench",
+    "cop_of_wrench_xy",
+    "realizable_alpha_range",
+]
 
 
 def cop_of_wrench(wrench_com: np.ndarray, com: np.ndarray) -> np.ndarray:
     """Ground (z = 0) COP (2,) [m] of a wrench (force, moment about the COM ``com``)."""
-    f, m = wrench_com[:3], wrench_com[3:]
-    fz = max(float(f[2]), 1e-9)
-    return np.array([com[0] - (com[2] * f[0] + m[1]) / fz, com[1] + (m[0] - com[2] * f[1]) / fz])
+    return np.array(cop_of_wrench_xy(wrench_com, com))
+
+
+def cop_of_wrench_xy(wrench_com: np.ndarray, com: np.ndarray) -> tuple[float, float]:
+    """:func:`cop_of_wrench` as two Python floats (x, y) [m]."""
+    fx, fy, fz, mx, my, _ = wrench_com.tolist()
+    cx, cy, cz = com.tolist()
+    fz = max(fz, 1e-9)
+    return cx - (cz * fx + my) / fz, cy + (mx - cz * fy) / fz
 
 
 def allocate_cops(
@@ -49,37 +61,60 @@ def allocate_cops(
 
     (:math:`N_i, c_i`: the inward unit edge normals and offsets of sole i), whose small ε term
     picks, among the equally good allocations, the one with each COP nearest the target. A sole
-    that carries no load keeps its COP at :math:`\\Pi_{S_i}(p^d)`.
+    that carries no load keeps its COP at :math:`\\Pi_{S_i}(p^d)`. With one loaded sole (share
+    s) the Hessian is :math:`(s^2 + \\epsilon) I` and the QP is the projection
+
+    .. math:: p = \\Pi_S\\big((s\\,p^d + \\epsilon\\,\\Pi_S(p^d)) / (s^2 + \\epsilon)\\big).
     """
+    return np.array(allocate_cops_xy(alpha, target, soles, regularization))
+
+
+def allocate_cops_xy(
+    alpha: np.ndarray,
+    target: np.ndarray,
+    soles: Sequence[ConvexPolygon],
+    regularization: float = 1e-10,
+) -> list[list[float]]:
+    """:func:`allocate_cops` as one ``[x, y]`` list of Python floats per sole [m]."""
     target = np.asarray(target, float)
-    nearest = np.array([sole.project(target) for sole in soles])
+    nearest = [sole.project(target).tolist() for sole in soles]
     loaded = [i for i, a in enumerate(alpha) if a > 1e-9 and not soles[i].is_degenerate]
     if not loaded:
         return nearest
+    shares = [float(alpha[i]) for i in loaded]
+    tx, ty = target.tolist()
+    eps = regularization
+    if len(loaded) == 1:
+        i, share = loaded[0], shares[0]
+        nx, ny = nearest[i]
+        scale = share * share + eps
+        point = np.array([(share * tx + eps * nx) / scale, (share * ty + eps * ny) / scale])
+        nearest[i] = soles[i].project(point).tolist()
+        return nearest
+    # P = (s sᵀ) ⊗ I₂ + ε I and a = s ⊗ p^d + ε Π(p^d), entry by entry; C = blockdiag(N_iᵀ).
     k = len(loaded)
-    shares = np.asarray(alpha, float)[loaded]
-    # P = (s sᵀ) ⊗ I₂ + ε I and a = s ⊗ p^d + ε Π(p^d), written out (np.kron is slow on 2 × 2).
-    outer = np.multiply.outer(shares, shares)
-    P = np.zeros((2 * k, 2 * k))
-    P[0::2, 0::2] = outer
-    P[1::2, 1::2] = outer
-    P.flat[:: 2 * k + 1] += regularization
-    a = (shares[:, None] * target).reshape(-1) + regularization * nearest[loaded].reshape(-1)
+    hessian = [[0.0] * (2 * k) for _ in range(2 * k)]
+    linear = []
+    for j, (i, share_j) in enumerate(zip(loaded, shares, strict=True)):
+        for m, share_m in enumerate(shares):
+            entry = share_j * share_m + (eps if m == j else 0.0)
+            hessian[2 * j][2 * m] = hessian[2 * j + 1][2 * m + 1] = entry
+        nx, ny = nearest[i]
+        linear += [share_j * tx + eps * nx, share_j * ty + eps * ny]
     planes = [soles[i].halfplanes for i in loaded]
-    C = np.zeros((sum(len(c) for _, c in planes), 2 * k))
-    row = 0
+    constraints = np.zeros((2 * k, sum(len(c) for _, c in planes)))
+    column = 0
     for j, (normals, _) in enumerate(planes):
-        C[row : row + len(normals), 2 * j : 2 * j + 2] = normals
-        row += len(normals)
-    b = np.concatenate([c for _, c in planes])
+        constraints[2 * j : 2 * j + 2, column : column + len(normals)] = normals.T
+        column += len(normals)
+    offsets = np.concatenate([c for _, c in planes])
     try:
-        x = quadprog.solve_qp(P, a, C.T, b)[0]
+        x = quadprog.solve_qp(np.array(hessian), np.array(linear), constraints, offsets)[0]
     except ValueError:  # pragma: no cover - the feasible set is never empty
         return nearest
-    cops = nearest.copy()
     for j, i in enumerate(loaded):
-        cops[i] = soles[i].project(x[2 * j : 2 * j + 2])  # exact inside (round-off only)
-    return cops
+        nearest[i] = soles[i].project(x[2 * j : 2 * j + 2]).tolist()  # exact inside (round-off)
+    return nearest
 
 
 def realizable_alpha_range(

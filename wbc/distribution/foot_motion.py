@@ -12,6 +12,8 @@ desired classical sole acceleration (6,), LOCAL_WORLD_ALIGNED —
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from wbc.balance.contact_plan import ContactPlan
@@ -24,24 +26,25 @@ STANCE_HOLD_GAINS = FootGains(kp=100.0, kd=20.0, kp_rot=100.0, kd_rot=20.0)
 """Stance-foot drift correction of the Jacobian-map strategies [1/s², 1/s] (alpha_split,
 wrench_qp)."""
 
+_ZERO = np.zeros(3)  # the hold's target velocity and acceleration
+_ZERO.flags.writeable = False
+
 
 def desired_foot_accelerations(
     model: RobotModel, contacts: ContactPlan, hold_gains: FootGains, swing_gains: FootGains
 ) -> np.ndarray:
     """Desired sole accelerations (n_feet, 6) [m/s², rad/s²] (see module docstring)."""
-    n = len(contacts.stance)
-    accelerations = np.zeros((n, 6))
-    zero = np.zeros(3)
+    accelerations = np.zeros((len(contacts.stance), 6))
+    swing = contacts.swing
     for i, on in enumerate(contacts.stance):
-        placement = model.sole_placements_world[i]
-        rotation = placement.rotation
-        yaw = float(np.arctan2(rotation[1, 0], rotation[0, 0]))
         if on:
-            anchor = contacts.anchors[i] if contacts.anchors is not None else placement.translation
-            accelerations[i] = foot_acceleration(model, i, anchor, zero, zero, yaw, hold_gains)
-        elif contacts.swing is not None and contacts.swing.foot == i:
-            sw = contacts.swing
+            rotation = model.sole_rotations[i]
+            yaw = math.atan2(rotation[1, 0], rotation[0, 0])
+            anchors = contacts.anchors
+            anchor = anchors[i] if anchors is not None else model.sole_positions[i]
+            accelerations[i] = foot_acceleration(model, i, anchor, _ZERO, _ZERO, yaw, hold_gains)
+        elif swing is not None and swing.foot == i:
             accelerations[i] = foot_acceleration(
-                model, i, sw.position, sw.velocity, sw.acceleration, sw.yaw, swing_gains
+                model, i, swing.position, swing.velocity, swing.acceleration, swing.yaw, swing_gains
             )
     return accelerations

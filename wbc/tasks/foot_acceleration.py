@@ -50,15 +50,29 @@ def foot_acceleration(
     gains: FootGains,
 ) -> np.ndarray:
     """Desired classical sole acceleration (6,) toward the target (see module docstring)."""
-    placement = model.sole_placements_world[foot]
-    twist = model.sole_twists[foot]
+    px, py, pz = model.sole_positions[foot].tolist()
+    vx, vy, vz, wx, wy, wz = model.sole_twists[foot].tolist()
+    tx, ty, tz = _floats(position)
+    dx, dy, dz = _floats(velocity)
+    ax, ay, az = _floats(acceleration)
     c, s = math.cos(yaw), math.sin(yaw)
     R_des = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    a = np.empty(6)
-    a[:3] = (
-        acceleration
-        + gains.kp * (position - placement.translation)
-        + gains.kd * (velocity - twist[:3])
+    ex, ey, ez = pin.log3(R_des @ model.sole_rotations[foot].T).tolist()
+    kp, kd, kp_rot, kd_rot = gains.kp, gains.kd, gains.kp_rot, gains.kd_rot
+    return np.array(
+        [
+            ax + kp * (tx - px) + kd * (dx - vx),
+            ay + kp * (ty - py) + kd * (dy - vy),
+            az + kp * (tz - pz) + kd * (dz - vz),
+            kp_rot * ex - kd_rot * wx,
+            kp_rot * ey - kd_rot * wy,
+            kp_rot * ez - kd_rot * wz,
+        ]
     )
-    a[3:] = gains.kp_rot * pin.log3(R_des @ placement.rotation.T) - gains.kd_rot * twist[3:]
-    return a
+
+
+def _floats(vector: np.ndarray) -> list[float]:
+    """A 3-vector as Python floats."""
+    if type(vector) is np.ndarray and vector.dtype == np.float64:
+        return vector.tolist()  # type: ignore[no-any-return]
+    return [float(x) for x in vector]

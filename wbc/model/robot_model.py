@@ -1,9 +1,10 @@
 """RobotModel: the controller's view of the robot, and the one place that calls Pinocchio per tick.
 
 :meth:`RobotModel.update` runs one ``computeAllTerms`` pass (mass matrix, nonlinear effects, COM
-and its Jacobian, joint Jacobians, centroidal momentum matrix), frame placements, and one
-``forwardKinematics`` pass at zero acceleration for the drift terms :math:`\\dot J v` (soles, base)
-and :math:`\\dot A_G v` (centroidal momentum, hence the COM), and caches what the controller reads:
+and its Jacobian, joint Jacobians, centroidal momentum matrix, and the joints' accelerations at zero
+joint acceleration, as a ``forwardKinematics`` pass at :math:`\\dot v = 0` would give them) and the
+frame placements; from that one pass come the drift terms :math:`\\dot J v` (soles, base) and
+:math:`\\dot A_G v` (centroidal momentum, hence the COM). It caches what the controller reads:
 
 .. math:: M(q)\\dot v + h(q, v) = S^T\\tau + \\sum_i J_i^T(q)\\, w_i
 
@@ -94,10 +95,11 @@ class RobotModel:
             raise ModelError(f"{robot.name}: Pinocchio model has no base body frame {base_body!r}")
         self.base_frame_id = self.model.getFrameId(base_body, pin.FrameType.BODY)
         n_feet = len(SOLE_FRAMES)
-        self.J_base = np.zeros((6, self.nv))
-        self.base_drift = np.zeros(6)
-        self.A_G_drift = np.zeros(6)
-        self.com_drift = np.zeros(3)
+        self._J_base = np.zeros((6, self.nv))
+        self._base_drift = np.zeros(6)
+        self._A_G_drift = np.zeros(6)
+        self._com_drift = np.zeros(3)
+        self._base_terms_current = True  # J_base, base_drift, A_G_drift, com_drift
         self._inv_mass = 1.0 / self.mass
         #: viscous damping of the actuated joints [N m s/rad] (read by Pinocchio from the model)
         self.joint_damping = np.asarray(self.model.damping)[self.actuated_v].copy()
@@ -110,27 +112,37 @@ class RobotModel:
         self.sole_positions = self._sole_homogeneous[:, :3, 3]
         self.sole_rotations = self._sole_homogeneous[:, :3, :3]
         self._sole_placements: list[pin.SE3] | None = []
-        self._zero_a = np.zeros(self.nv)
         self.q = pin.neutral(self.model)
         self.v = np.zeros(self.nv)
         self.base_rotation = np.eye(3)
         self.base_omega_world = np.zeros(3)
         self.com = np.zeros(3)
+        #: g(q) is computed in a data of its own: ``data`` keeps the last update's state.
+        self._gravity_data = self.model.createData()
         # Read in place from Pinocchio's data (views, written by computeAllTerms only; the
-        # zero-acceleration pass below leaves them as they are, but not data.com, copied).
+        # zero-acceleration terms below leave them as they are, but not data.com, copied).
         self.h: np.ndarray = self.data.nle
         self.vcom: np.ndarray = self.data.vcom[0]
         self.J_com: np.ndarray = self.data.Jcom
         self.A_G: np.ndarray = self.data.Ag  # ccrba: Ag about the COM, world axes
-        # computeAllTerms gives the whole, bitwise symmetric M in Pinocchio 4 (checked here at a
-        # random state): M is then data.M itself; otherwise a copy whose lower triangle is
-        # copied from the upper one each tick.
+        # Checked here at a random state: computeAllTerms gives the whole, bitwise symmetric M
+        # in Pinocchio 4 (M is then data.M itself; otherwise a copy whose lower triangle is
+        # copied from the upper one each tick), and leaves the joints' accelerations at v̇ = 0
+        # in data.a, as forwardKinematics(q, v, 0) would (else that pass is run each tick).
         rng = np.random.default_rng(0)
         q_test = pin.randomConfiguration(
             self.model, -np.ones(self.model.nq), np.ones(self.model.nq)
         )
-        pin.computeAllTerms(self.model, self.data, q_test, rng.normal(size=self.nv))
+        v_test = rng.normal(size=self.nv)
+        pin.computeAllTerms(self.model, self.data, q_test, v_test)
         symmetric = np.array_equal(self.data.M, self.data.M.T)
+        accelerations = [a.vector.copy() for a in self.data.a]
+        self._zero_a = np.zeros(self.nv)
+        pin.forwardKinematics(self.model, self.data, q_test, v_test, self._zero_a)
+        self._zero_a_pass = not all(
+            np.array_equal(a.vector, before)
+            for a, before in zip(self.data.a, accelerations, strict=True)
+        )
         self._lower = None if symmetric else np.tril_indices(self.nv, -1)
         self.M: np.ndarray = self.data.M if symmetric else np.zeros((self.nv, self.nv))
         for read_in_place in (self.M, self.h, self.vcom, self.J_com, self.A_G):
@@ -149,8 +161,38 @@ class RobotModel:
             ]
         return placements
 
+    @property
+    def J_base(self) -> np.ndarray:
+        """Base frame Jacobian, LOCAL_WORLD_ALIGNED (6, nv)."""
+        if not self._base_terms_current:
+            self._base_terms()
+        return self._J_base
+
+    @property
+    def base_drift(self) -> np.ndarray:
+        """:math:`\\dot J_{base} v`, classical, LOCAL_WORLD_ALIGNED (6,) [m/s², rad/s²]."""
+        if not self._base_terms_current:
+            self._base_terms()
+        return self._base_drift
+
+    @property
+    def A_G_drift(self) -> np.ndarray:
+        """:math:`\\dot A_G v`, the momentum rate at :math:`\\dot v = 0` (6,) [N, N m]."""
+        if not self._base_terms_current:
+            self._base_terms()
+        return self._A_G_drift
+
+    @property
+    def com_drift(self) -> np.ndarray:
+        """COM acceleration at :math:`\\dot v = 0` (3,) [m/s²]."""
+        if not self._base_terms_current:
+            self._base_terms()
+        return self._com_drift
+
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
-        """Recompute every cached quantity at (q, v) in one Pinocchio pass."""
+        """Recompute every cached quantity at (q, v) in one Pinocchio pass (the base and
+        momentum terms ``J_base``, ``base_drift``, ``A_G_drift``, ``com_drift`` at their first
+        use after it, from the same pass)."""
         model, data = self.model, self.data
         self.q[:] = q
         self.v[:] = v
@@ -160,29 +202,39 @@ class RobotModel:
             self.M[:] = data.M
             self.M[self._lower] = self.M.T[self._lower]
         self.com[:] = data.com[0]
-        oMf, homogeneous, J_soles = data.oMf, self._sole_homogeneous, self.J_soles
+        if self._zero_a_pass:  # a Pinocchio whose computeAllTerms leaves no data.a at v̇ = 0
+            pin.forwardKinematics(model, data, q, v, self._zero_a)
+        oMf, homogeneous = data.oMf, self._sole_homogeneous
+        J_soles, sole_drifts = self.J_soles, self.sole_drifts
         frame_jacobian, world_aligned = pin.getFrameJacobian, pin.LOCAL_WORLD_ALIGNED
+        classical = pin.getFrameClassicalAcceleration
         for k, fid in enumerate(self.sole_frame_ids):
             homogeneous[k] = oMf[fid].homogeneous
             J_soles[k] = frame_jacobian(model, data, fid, world_aligned)
+            # Drift J̇v of each sole: its classical acceleration at zero joint acceleration.
+            sole_drifts[k] = classical(model, data, fid, world_aligned).vector
+        np.matmul(J_soles, v, out=self.sole_twists)
         self._sole_placements = None
         self.base_rotation = data.oMi[1].rotation.copy()
         self.base_omega_world = self.base_rotation @ v[3:6]
-        base = self.base_frame_id
-        self.J_base[:] = frame_jacobian(model, data, base, world_aligned)
-        np.matmul(J_soles, v, out=self.sole_twists)
-        # Drift J̇v of each sole: its classical acceleration at zero joint acceleration.
-        pin.forwardKinematics(model, data, q, v, self._zero_a)
-        classical = pin.getFrameClassicalAcceleration
-        for k, fid in enumerate(self.sole_frame_ids):
-            self.sole_drifts[k] = classical(model, data, fid, world_aligned).vector
-        self.base_drift[:] = classical(model, data, base, world_aligned).vector
+        self._base_terms_current = False
+
+    def _base_terms(self) -> None:
+        """The base Jacobian and drift, and the momentum rate at v̇ = 0, from the last update's
+        pass (Pinocchio's data is as the update left it: no other computation runs in it)."""
+        model, data, base = self.model, self.data, self.base_frame_id
+        world_aligned = pin.LOCAL_WORLD_ALIGNED
+        self._J_base[:] = pin.getFrameJacobian(model, data, base, world_aligned)
+        self._base_drift[:] = pin.getFrameClassicalAcceleration(
+            model, data, base, world_aligned
+        ).vector
         # Same zero-acceleration kinematics: momentum rate at v̇ = 0 (overwrites data.h, data.f,
         # data.hg, data.com[0] with the same values of hg and COM up to round-off; the COM is
-        # copied above, M, nle, Jcom, Ag and vcom are not written).
-        self.A_G_drift[:] = pin.computeCentroidalMomentumTimeVariation(model, data).vector
-        np.multiply(self.A_G_drift[:3], self._inv_mass, out=self.com_drift)
+        # copied in the update, M, nle, Jcom, Ag and vcom are not written).
+        self._A_G_drift[:] = pin.computeCentroidalMomentumTimeVariation(model, data).vector
+        np.multiply(self._A_G_drift[:3], self._inv_mass, out=self._com_drift)
+        self._base_terms_current = True
 
     def gravity(self, q: np.ndarray) -> np.ndarray:
         """Generalized gravity :math:`g(q)` (nv,)."""
-        return pin.computeGeneralizedGravity(self.model, self.data, q).copy()
+        return pin.computeGeneralizedGravity(self.model, self._gravity_data, q).copy()

@@ -39,6 +39,7 @@ Hooks a strategy may offer (looked up by name; none is required):
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from enum import StrEnum
@@ -307,7 +308,8 @@ class FailurePolicy:
         if isinstance(attempt, Failure):
             self._note(attempt, t, model, balance, contacts)
             return self._fallback(model, t, attempt, state_valid=True)
-        self._end_episode()
+        if self._first_failure is not None or self._failing:  # an episode to end
+            self._end_episode()
         self._last_valid = attempt
         return self._record(PolicyStep(outcome, attempt.tau, attempt, recovered))
 
@@ -359,10 +361,13 @@ class FailurePolicy:
         if not isinstance(tau, np.ndarray) or tau.shape != (nj,):
             shape = getattr(tau, "shape", None)
             return Failure("non_finite", f"torques of shape {shape}, expected ({nj},)")
-        finite = np.isfinite(tau)
-        if not finite.all():
-            bad = nj - int(finite.sum())
-            return Failure("non_finite", f"{bad} of {nj} torques not finite")
+        # A finite sum has no NaN or infinite term (the elementwise test only when it is not:
+        # finite terms can still overflow the sum).
+        if not math.isfinite(sum(tau.tolist())):
+            finite = np.isfinite(tau)
+            if not finite.all():
+                bad = nj - int(finite.sum())
+                return Failure("non_finite", f"{bad} of {nj} torques not finite")
         return result
 
     def _note(

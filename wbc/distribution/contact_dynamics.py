@@ -65,10 +65,10 @@ class ContactTorqueMap:
         self._b_dynamics = self._b[:nv]
         self._b_feet = self._b[nv:].reshape(n_feet, 6)
         self._N_torque_diagonal = self._N.reshape(-1)[nv * (n + 1) :: n + 1]
-        # The plant's viscous joint damping D over all of v (0 on the base) (nv,) [N m s/rad].
-        self._damping_v = np.zeros(nv)
-        self._damping_v[joints] = model.joint_damping
-        self._friction = np.zeros(nv)
+        # Minus the plant's viscous joint damping D over all of v (0 on the base) (nv,)
+        # [N m s/rad].
+        self._minus_damping_v = np.zeros(nv)
+        self._minus_damping_v[joints] = -model.joint_damping
         self.regularization = regularization
 
     def solve(
@@ -89,15 +89,17 @@ class ContactTorqueMap:
         model, A, b = self.model, self._A, self._b
         np.copyto(self._A_dynamics, model.M)
         np.copyto(self._A_feet, model.J_soles)
-        # b_dyn = -h - D v (viscous joint friction of the plant) + Σ_stance J_iᵀ w_i
-        b_dynamics, friction = self._b_dynamics, self._friction
-        np.multiply(self._damping_v, model.v, out=friction)
-        np.negative(model.h, out=b_dynamics)
-        b_dynamics -= friction
+        # b_dyn = -D v - h (viscous joint friction of the plant) + Σ_stance J_iᵀ w_i
+        b_dynamics = self._b_dynamics
+        np.multiply(self._minus_damping_v, model.v, out=b_dynamics)
+        b_dynamics -= model.h
         jacobians = model.J_soles
-        for i, on in enumerate(stance):
-            if on:
-                b_dynamics += jacobians[i].T @ wrenches[i]
+        if all(stance):  # every foot: one product with the stacked Jacobians (6 n, nv)
+            b_dynamics += jacobians.reshape(-1, self.nv).T @ np.ravel(wrenches)
+        else:
+            for i, on in enumerate(stance):
+                if on:
+                    b_dynamics += jacobians[i].T @ wrenches[i]
         np.subtract(foot_accelerations, model.sole_drifts, out=self._b_feet)
         # Tikhonov-damped solve: near a singular leg (straight knee) the exact solution asks for
         # unbounded torques; a small weight on the torques keeps them finite there and changes

@@ -125,6 +125,9 @@ class RobotModel:
         self.vcom: np.ndarray = self.data.vcom[0]
         self.J_com: np.ndarray = self.data.Jcom
         self.A_G: np.ndarray = self.data.Ag  # ccrba: Ag about the COM, world axes
+        # Pinocchio's own COM and placements (a view and references, read each update).
+        self._data_com = self.data.com[0]
+        self._oMf, self._oMi = self.data.oMf, self.data.oMi
         # Checked here at a random state: computeAllTerms gives the whole, bitwise symmetric M
         # in Pinocchio 4 (M is then data.M itself; otherwise a copy whose lower triangle is
         # copied from the upper one each tick), and leaves the joints' accelerations at v̇ = 0
@@ -201,10 +204,10 @@ class RobotModel:
         if self._lower is not None:  # a Pinocchio that fills the upper triangle only
             self.M[:] = data.M
             self.M[self._lower] = self.M.T[self._lower]
-        self.com[:] = data.com[0]
+        self.com[:] = self._data_com
         if self._zero_a_pass:  # a Pinocchio whose computeAllTerms leaves no data.a at v̇ = 0
             pin.forwardKinematics(model, data, q, v, self._zero_a)
-        oMf, homogeneous = data.oMf, self._sole_homogeneous
+        oMf, homogeneous = self._oMf, self._sole_homogeneous
         J_soles, sole_drifts = self.J_soles, self.sole_drifts
         frame_jacobian, world_aligned = pin.getFrameJacobian, pin.LOCAL_WORLD_ALIGNED
         classical = pin.getFrameClassicalAcceleration
@@ -215,7 +218,7 @@ class RobotModel:
             sole_drifts[k] = classical(model, data, fid, world_aligned).vector
         np.matmul(J_soles, v, out=self.sole_twists)
         self._sole_placements = None
-        self.base_rotation = data.oMi[1].rotation.copy()
+        self.base_rotation = self._oMi[1].rotation.copy()
         self.base_omega_world = self.base_rotation @ v[3:6]
         self._base_terms_current = False
 

@@ -3,7 +3,7 @@
 :meth:`RobotModel.update` runs one ``computeAllTerms`` pass (mass matrix, nonlinear effects, COM
 and its Jacobian, joint Jacobians, centroidal momentum matrix, and the joints' accelerations at zero
 joint acceleration, as a ``forwardKinematics`` pass at :math:`\\dot v = 0` would give them) and the
-frame placements; from that one pass come the drift terms :math:`\\dot J v` (soles, base) and
+soles' placements; from that one pass come the drift terms :math:`\\dot J v` (soles, base) and
 :math:`\\dot A_G v` (centroidal momentum, hence the COM). It caches what the controller reads:
 
 .. math:: M(q)\\dot v + h(q, v) = S^T\\tau + \\sum_i J_i^T(q)\\, w_i
@@ -127,7 +127,7 @@ class RobotModel:
         self.A_G: np.ndarray = self.data.Ag  # ccrba: Ag about the COM, world axes
         # Pinocchio's own COM and placements (a view and references, read each update).
         self._data_com = self.data.com[0]
-        self._oMf, self._oMi = self.data.oMf, self.data.oMi
+        self._oMi = self.data.oMi
         # Checked here at a random state: computeAllTerms gives the whole, bitwise symmetric M
         # in Pinocchio 4 (M is then data.M itself; otherwise a copy whose lower triangle is
         # copied from the upper one each tick), and leaves the joints' accelerations at v̇ = 0
@@ -200,19 +200,18 @@ class RobotModel:
         self.q[:] = q
         self.v[:] = v
         pin.computeAllTerms(model, data, q, v)
-        pin.updateFramePlacements(model, data)
         if self._lower is not None:  # a Pinocchio that fills the upper triangle only
             self.M[:] = data.M
             self.M[self._lower] = self.M.T[self._lower]
         self.com[:] = self._data_com
         if self._zero_a_pass:  # a Pinocchio whose computeAllTerms leaves no data.a at v̇ = 0
             pin.forwardKinematics(model, data, q, v, self._zero_a)
-        oMf, homogeneous = self._oMf, self._sole_homogeneous
+        homogeneous = self._sole_homogeneous
         J_soles, sole_drifts = self.J_soles, self.sole_drifts
         frame_jacobian, world_aligned = pin.getFrameJacobian, pin.LOCAL_WORLD_ALIGNED
-        classical = pin.getFrameClassicalAcceleration
+        classical, placement = pin.getFrameClassicalAcceleration, pin.updateFramePlacement
         for k, fid in enumerate(self.sole_frame_ids):
-            homogeneous[k] = oMf[fid].homogeneous
+            homogeneous[k] = placement(model, data, fid).homogeneous  # data.oMf: the soles' only
             J_soles[k] = frame_jacobian(model, data, fid, world_aligned)
             # Drift J̇v of each sole: its classical acceleration at zero joint acceleration.
             sole_drifts[k] = classical(model, data, fid, world_aligned).vector

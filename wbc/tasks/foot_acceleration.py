@@ -56,7 +56,7 @@ def foot_acceleration(
     dx, dy, dz = _floats(velocity)
     ax, ay, az = _floats(acceleration)
     c, s = math.cos(yaw), math.sin(yaw)
-    R_des = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    R_des = np.array((c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)).reshape(3, 3)
     ex, ey, ez = pin.log3(R_des @ model.sole_rotations[foot].T).tolist()
     kp, kd, kp_rot, kd_rot = gains.kp, gains.kd, gains.kp_rot, gains.kd_rot
     return np.array(

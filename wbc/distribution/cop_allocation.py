@@ -64,7 +64,10 @@ def allocate_cops(
     that carries no load keeps its COP at :math:`\\Pi_{S_i}(p^d)`. With one loaded sole (share
     s) the Hessian is :math:`(s^2 + \\epsilon) I` and the QP is the projection
 
-    .. math:: p = \\Pi_S\\big((s\\,p^d + \\epsilon\\,\\Pi_S(p^d)) / (s^2 + \\epsilon)\\big).
+    .. math:: p = \\Pi_S\\big((s\\,p^d + \\epsilon\\,\\Pi_S(p^d)) / (s^2 + \\epsilon)\\big),
+
+    which for s = 1 (the whole load) is :math:`\\Pi_S(p^d)` (the point projected lies on the
+    segment from :math:`p^d` to :math:`\\Pi_S(p^d)`, which all project there).
     """
     return np.array(allocate_cops_xy(alpha, target, soles, regularization))
 
@@ -86,6 +89,8 @@ def allocate_cops_xy(
     eps = regularization
     if len(loaded) == 1:
         i, share = loaded[0], shares[0]
+        if share == 1.0:
+            return nearest
         nx, ny = nearest[i]
         scale = share * share + eps
         point = np.array([(share * tx + eps * nx) / scale, (share * ty + eps * ny) / scale])

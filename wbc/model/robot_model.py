@@ -33,8 +33,7 @@ class RobotModel:
         com: centre of mass, world (3,) [m].
         vcom: COM velocity, world (3,) [m/s].
         J_com: COM Jacobian (3, nv).
-        sole_placements_world: sole frame placements (pin.SE3), foot order (built at the first
-            use after an update).
+        sole_placements_world: sole frame placements (pin.SE3), foot order.
         sole_positions: their origins, world (n_feet, 3) [m].
         sole_rotations: their orientations, sole to world (n_feet, 3, 3).
         J_soles: sole Jacobians, LOCAL_WORLD_ALIGNED, shape (n_feet, 6, nv).
@@ -111,7 +110,7 @@ class RobotModel:
         self._sole_homogeneous = np.zeros((n_feet, 4, 4))
         self.sole_positions = self._sole_homogeneous[:, :3, 3]
         self.sole_rotations = self._sole_homogeneous[:, :3, :3]
-        self._sole_placements: list[pin.SE3] | None = []
+        self.sole_placements_world: list[pin.SE3] = []
         self.q = pin.neutral(self.model)
         self.v = np.zeros(self.nv)
         self.base_rotation = np.eye(3)
@@ -150,19 +149,6 @@ class RobotModel:
         self.M: np.ndarray = self.data.M if symmetric else np.zeros((self.nv, self.nv))
         for read_in_place in (self.M, self.h, self.vcom, self.J_com, self.A_G):
             read_in_place[...] = 0.0  # valid after update(), as every attribute
-
-    @property
-    def sole_placements_world(self) -> list[pin.SE3]:
-        """Sole frame placements (pin.SE3), foot order, built from :attr:`sole_positions` and
-        :attr:`sole_rotations` at the first use after an :meth:`update` (empty before the
-        first)."""
-        placements = self._sole_placements
-        if placements is None:
-            placements = self._sole_placements = [
-                pin.SE3(rotation, position)
-                for rotation, position in zip(self.sole_rotations, self.sole_positions, strict=True)
-            ]
-        return placements
 
     @property
     def J_base(self) -> np.ndarray:
@@ -210,13 +196,16 @@ class RobotModel:
         J_soles, sole_drifts = self.J_soles, self.sole_drifts
         frame_jacobian, world_aligned = pin.getFrameJacobian, pin.LOCAL_WORLD_ALIGNED
         classical, placement = pin.getFrameClassicalAcceleration, pin.updateFramePlacement
+        placements = []
         for k, fid in enumerate(self.sole_frame_ids):
-            homogeneous[k] = placement(model, data, fid).homogeneous  # data.oMf: the soles' only
+            sole = placement(model, data, fid)  # a copy of data.oMf[fid] (the soles' only)
+            placements.append(sole)
+            homogeneous[k] = sole.homogeneous
             J_soles[k] = frame_jacobian(model, data, fid, world_aligned)
             # Drift J̇v of each sole: its classical acceleration at zero joint acceleration.
             sole_drifts[k] = classical(model, data, fid, world_aligned).vector
         np.matmul(J_soles, v, out=self.sole_twists)
-        self._sole_placements = None
+        self.sole_placements_world = placements
         self.base_rotation = self._oMi[1].rotation.copy()
         self.base_omega_world = self.base_rotation @ v[3:6]
         self._base_terms_current = False

@@ -38,6 +38,7 @@ from wbc.config.tasks import SwingFootTaskParams
 from wbc.distribution.contact_dynamics import ContactTorqueMap
 from wbc.distribution.cop_allocation import (
     allocate_cops_xy,
+    cop_of_wrench,
     cop_of_wrench_xy,
     realizable_alpha_range,
 )
@@ -108,7 +109,7 @@ class AlphaSplit:
             and all(stance)
         ):
             inner = balance.sp_inner if balance.sp_inner is not None else balance.sp
-            target = inner.project(cop_of_wrench_xy(balance.w_act, model.com))
+            target = inner.project(cop_of_wrench(balance.w_act, model.com))
             geometry = balance.geometry
             interval = (
                 alpha_interval(geometry.alpha_facets, target)

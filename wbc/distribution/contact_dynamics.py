@@ -103,8 +103,8 @@ class ContactTorqueMap:
         np.subtract(foot_accelerations, model.sole_drifts, out=self._b_feet)
         # Tikhonov-damped solve: near a singular leg (straight knee) the exact solution asks for
         # unbounded torques; a small weight on the torques keeps them finite there and changes
-        # nothing measurable elsewhere. N is bitwise symmetric (a syrk): Nᵀ is its Fortran
-        # layout, factorised in place.
+        # nothing measurable elsewhere. Nᵀ, N's Fortran layout (the same matrix: NumPy forms
+        # AᵀA by a symmetric rank-k update), is factorised in place.
         N = np.matmul(A.T, A, out=self._N)
         self._N_torque_diagonal += self.regularization
         rhs = A.T @ b

@@ -119,7 +119,7 @@ class RobotModel:
         #: g(q) is computed in a data of its own: ``data`` keeps the last update's state.
         self._gravity_data = self.model.createData()
         # Read in place from Pinocchio's data (views, written by computeAllTerms only; the
-        # zero-acceleration terms below leave them as they are, but not data.com, copied).
+        # momentum rate of _base_terms leaves them as they are, but not data.com, hence copied).
         self.h: np.ndarray = self.data.nle
         self.vcom: np.ndarray = self.data.vcom[0]
         self.J_com: np.ndarray = self.data.Jcom

@@ -61,10 +61,10 @@ class ContactTorqueMap:
         # Views of the blocks refilled each call: M, the feet's Jacobian rows (n_feet, 6, nv),
         # the dynamics and the feet's rows of b, and the torques' diagonal of N.
         self._A_dynamics = self._A[:nv, :nv]
-        self._A_feet = self._A[nv:, :nv].reshape(n_feet, 6, nv)
+        self._A_feet = self._A[nv:, :nv].reshape(n_feet, 6, nv, copy=False)
         self._b_dynamics = self._b[:nv]
-        self._b_feet = self._b[nv:].reshape(n_feet, 6)
-        self._N_torque_diagonal = self._N.reshape(-1)[nv * (n + 1) :: n + 1]
+        self._b_feet = self._b[nv:].reshape(n_feet, 6, copy=False)
+        self._N_torque_diagonal = self._N.reshape(-1, copy=False)[nv * (n + 1) :: n + 1]
         # Minus the plant's viscous joint damping D over all of v (0 on the base) (nv,)
         # [N m s/rad].
         self._minus_damping_v = np.zeros(nv)

@@ -35,10 +35,17 @@ import math
 
 import numpy as np
 
-from wbc.balance.polygon import ConvexPolygon, as_xy
-from wbc.balance.support import project_on_feet_axis
+from wbc.balance.polygon import ConvexPolygon, as_xy, segment_point_xy
 
-__all__ = ["alpha_from_beta_gamma", "beta", "gamma", "geometric_alpha", "ray_exit_point"]
+__all__ = [
+    "alpha_from_beta_gamma",
+    "beta",
+    "beta_gamma_xy",
+    "gamma",
+    "geometric_alpha",
+    "ray_exit_point",
+    "ray_exit_xy",
+]
 
 _BETA_CLIP = 1e-9
 
@@ -58,28 +65,54 @@ def geometric_alpha(com_xy: np.ndarray, foot0: np.ndarray, foot1: np.ndarray) ->
 
 def beta(icp_xy: np.ndarray, foot0: np.ndarray, foot1: np.ndarray) -> np.ndarray:
     """Eq. (17): proximity of the ICP's feet-axis projection to each foot, shape (2,), sums to 1."""
-    px, py = project_on_feet_axis(icp_xy, foot0, foot1).tolist()
-    (x0, y0), (x1, y1) = as_xy(foot0), as_xy(foot1)
-    b0 = math.hypot(px - x1, py - y1) / math.hypot(x0 - x1, y0 - y1)
+    (x, y), (x0, y0), (x1, y1) = as_xy(icp_xy), as_xy(foot0), as_xy(foot1)
+    b0 = beta_gamma_xy(x, y, x0, y0, x1, y1, None)[0]
     return np.array([b0, 1.0 - b0])
+
+
+def beta_gamma_xy(
+    x: float, y: float, x0: float, y0: float, x1: float, y1: float, sp: ConvexPolygon | None
+) -> tuple[float, float]:
+    """β₀ of eq. (17) and γ of eq. (18) (0 without ``sp``) for the ICP (x, y) and the foot
+    centres :math:`X_0 = (x_0, y_0)`, :math:`X_1 = (x_1, y_1)`, on Python floats; the feet-axis
+    projection :math:`X^{(p)}` (:func:`~wbc.balance.support.project_on_feet_axis`) is shared.
+
+    .. math:: \\beta_0 = \\frac{\\lVert X^{(p)} - X_1\\rVert}{\\lVert X_0 - X_1\\rVert}, \\qquad
+              \\gamma = \\frac{\\lVert X^{(p)} - \\xi\\rVert}{\\lVert X^{(p)} - X_{bound}\\rVert}
+    """
+    px, py = segment_point_xy(x, y, x0, y0, x1, y1)
+    b0 = math.hypot(px - x1, py - y1) / math.hypot(x0 - x1, y0 - y1)
+    if sp is None:
+        return b0, 0.0
+    bound = ray_exit_xy(sp, px, py, x, y)
+    if bound is None:
+        return b0, 0.0
+    bx, by = bound
+    return b0, math.hypot(px - x, py - y) / math.hypot(px - bx, py - by)
 
 
 def ray_exit_point(
     polygon: ConvexPolygon, origin: np.ndarray, through: np.ndarray
 ) -> np.ndarray | None:
-    """Where the ray from ``origin`` (inside) through ``through`` leaves the polygon, or None.
+    """Where the ray from ``origin`` (inside) through ``through`` leaves the polygon, or None
+    (:func:`ray_exit_xy` on arrays)."""
+    exit_xy = ray_exit_xy(polygon, *as_xy(origin), *as_xy(through))
+    return None if exit_xy is None else np.array(exit_xy)
+
+
+def ray_exit_xy(
+    polygon: ConvexPolygon, ox: float, oy: float, tx: float, ty: float
+) -> tuple[float, float] | None:
+    """:func:`ray_exit_point` on Python floats, from o = (ox, oy) through (tx, ty).
 
     Solves :math:`o + t d = a + s (b - a)` on each edge for the largest :math:`t > 0` with
     :math:`s \\in [0, 1]`.
     """
-    (ox, oy), (tx, ty) = as_xy(origin), as_xy(through)
     dx, dy = tx - ox, ty - oy
     if dx * dx + dy * dy < 1e-24 or polygon.is_degenerate:
         return None
     best_t = None
-    vertices = polygon.vertices.tolist()
-    for (ax, ay), (bx, by) in zip(vertices, vertices[1:] + vertices[:1], strict=True):
-        ex, ey = bx - ax, by - ay
+    for ax, ay, ex, ey, _ in polygon.edge_rows:
         denom = dx * (-ey) - dy * (-ex)
         if abs(denom) < 1e-15:
             continue
@@ -88,7 +121,7 @@ def ray_exit_point(
         s = (dx * ry - dy * rx) / denom
         if t > 0.0 and -1e-12 <= s <= 1.0 + 1e-12 and (best_t is None or t > best_t):
             best_t = t
-    return None if best_t is None else np.array([ox + best_t * dx, oy + best_t * dy])
+    return None if best_t is None else (ox + best_t * dx, oy + best_t * dy)
 
 
 def gamma(icp_xy: np.ndarray, foot0: np.ndarray, foot1: np.ndarray, sp: ConvexPolygon) -> float:
@@ -96,12 +129,8 @@ def gamma(icp_xy: np.ndarray, foot0: np.ndarray, foot1: np.ndarray, sp: ConvexPo
 
     0 on the axis, 1 on the boundary.
     """
-    p = project_on_feet_axis(icp_xy, foot0, foot1)
-    bound = ray_exit_point(sp, p, icp_xy)
-    if bound is None:
-        return 0.0
-    (px, py), (ix, iy), (bx, by) = p.tolist(), as_xy(icp_xy), bound.tolist()
-    return math.hypot(px - ix, py - iy) / math.hypot(px - bx, py - by)
+    (x, y), (x0, y0), (x1, y1) = as_xy(icp_xy), as_xy(foot0), as_xy(foot1)
+    return beta_gamma_xy(x, y, x0, y0, x1, y1, sp)[1]
 
 
 def _branch(b0: float, gamma_value: float, nearer_left: bool, lam: float) -> float:

@@ -6,9 +6,9 @@ from enum import StrEnum
 
 import numpy as np
 
-from wbc.balance.polygon import ConvexPolygon
+from wbc.balance.polygon import ConvexPolygon, as_xy
 
-__all__ = ["BalanceCase", "classify"]
+__all__ = ["BalanceCase", "classify", "classify_xy"]
 
 
 class BalanceCase(StrEnum):
@@ -25,9 +25,14 @@ class BalanceCase(StrEnum):
 
 
 def classify(icp_xy: np.ndarray, sp: ConvexPolygon, sz: ConvexPolygon) -> BalanceCase:
-    """Case of the ICP: a point on a boundary counts as inside it."""
-    if not sp.contains(icp_xy):
+    """Case of the ICP (2,): a point on a boundary counts as inside it."""
+    return classify_xy(*as_xy(icp_xy), sp, sz)
+
+
+def classify_xy(x: float, y: float, sp: ConvexPolygon, sz: ConvexPolygon) -> BalanceCase:
+    """:func:`classify` for the ICP (x, y) [m] given as Python floats."""
+    if not sp.contains_xy(x, y):
         return BalanceCase.OUTSIDE_SP
-    if not sz.contains(icp_xy):
+    if not sz.contains_xy(x, y):
         return BalanceCase.OUTSIDE_SZ
     return BalanceCase.INSIDE_SZ

@@ -18,7 +18,7 @@ interval of α₀ at a given x off them.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
@@ -29,9 +29,11 @@ from wbc.balance.support import stability_zone, support_polygon
 
 __all__ = [
     "GeometryCache",
+    "RealisableCop",
     "SupportGeometry",
     "alpha_facets",
     "alpha_interval",
+    "alpha_interval_xy",
     "compute_support_geometry",
     "inner_soles",
     "minkowski_sum",
@@ -75,6 +77,13 @@ class SupportGeometry:
                 return facets
         return alpha_facets(*self.soles_inner)
 
+    @cached_property
+    def alpha_facet_rows(self) -> list[list[float]] | None:
+        """:attr:`alpha_facets` as rows ``[n_x, n_y, n_α, b]`` of Python floats (for
+        :func:`alpha_interval_xy`), or None."""
+        facets = self.alpha_facets
+        return None if facets is None else facets.tolist()
+
 
 def alpha_facets(sole0: ConvexPolygon, sole1: ConvexPolygon) -> np.ndarray | None:
     """Facets (m, 4) ``[n_x, n_y, n_α, b]`` of the hull of :math:`S_0 \\times \\{1\\}` and
@@ -92,22 +101,34 @@ def alpha_facets(sole0: ConvexPolygon, sole1: ConvexPolygon) -> np.ndarray | Non
 
 
 def alpha_interval(facets: np.ndarray | None, target: np.ndarray) -> tuple[float, float] | None:
-    """Interval of α₀ for which eq. (1) can put the global COP at ``target`` (2,) [m].
+    """Interval of α₀ for which eq. (1) can put the global COP at ``target`` (2,) [m]
+    (:func:`alpha_interval_xy` on the facets (m, 4)); None also without facets."""
+    if facets is None:
+        return None
+    return alpha_interval_xy(facets.tolist(), *as_xy(target))
+
+
+def alpha_interval_xy(
+    facet_rows: Sequence[Sequence[float]], x: float, y: float
+) -> tuple[float, float] | None:
+    """:func:`alpha_interval` at the COP (x, y) [m], facets as rows ``[n_x, n_y, n_α, b]`` of
+    Python floats (:attr:`SupportGeometry.alpha_facet_rows`; a dozen facets: cheaper than NumPy).
 
     Each facet gives :math:`n_\\alpha \\alpha_0 \\le -(b + n_x x + n_y y)`: an upper bound where
     :math:`n_\\alpha > 0`, a lower one where it is < 0, and a condition on x alone otherwise.
-    Returns None when no α₀ in [0, 1] reaches ``target`` (outside the support polygon).
+    Returns None when no α₀ in [0, 1] reaches (x, y) (outside the support polygon).
     """
-    if facets is None:
-        return None
-    x, y = as_xy(target)
     lo, hi = 0.0, 1.0
-    for n_x, n_y, n_alpha, b in facets.tolist():  # a dozen facets: Python floats are cheaper
+    for n_x, n_y, n_alpha, b in facet_rows:
         rhs = -(b + (n_x * x + n_y * y))
         if n_alpha > 1e-12:
-            hi = min(hi, rhs / n_alpha)
+            bound = rhs / n_alpha
+            if bound < hi:
+                hi = bound
         elif n_alpha < -1e-12:
-            lo = max(lo, rhs / n_alpha)
+            bound = rhs / n_alpha
+            if bound > lo:
+                lo = bound
         elif rhs < -1e-9:
             return None
     if lo > hi + 1e-9:
@@ -175,11 +196,8 @@ def realisable_cop(
     target: np.ndarray,
     facets: np.ndarray | None = None,
 ) -> np.ndarray:
-    """The point (2,) [m] nearest ``target`` that eq. (1) can realise with the loads ``alpha``.
-
-    With foot loads :math:`\\alpha_i` and foot COPs :math:`p_i \\in S_i`, eq. (1) reaches the
-    Minkowski sum :math:`R(\\alpha) = \\alpha_0 S_0 \\oplus \\alpha_1 S_1`
-    (:func:`realisable_set`); the result is the Euclidean projection of ``target`` onto it.
+    """The point (2,) [m] nearest ``target`` that eq. (1) can realise with the loads ``alpha``
+    (:meth:`RealisableCop.project`).
 
     Args:
         soles: the feet's (inner) sole polygons.
@@ -188,12 +206,63 @@ def realisable_cop(
         facets: the double-support (COP, α₀) facets (:func:`alpha_facets`), if known: a target
             whose interval holds α₀ is returned as is, without building the sum.
     """
-    target = np.asarray(target, float)
-    if facets is not None and len(alpha) == 2:
-        interval = alpha_interval(facets, target)
-        if interval is not None and interval[0] - 1e-12 <= alpha[0] <= interval[1] + 1e-12:
-            return target.copy()
-    return realisable_set(soles, alpha).project(target)
+    rows = facets.tolist() if facets is not None else None
+    return RealisableCop(soles, np.asarray(alpha, float).tolist(), rows).project(target)
+
+
+class RealisableCop:
+    """The global COPs eq. (1) can realise with the loads α, with the polygon queries
+    (``contains``, ``project`` and their ``*_xy`` forms on Python floats).
+
+    With foot loads :math:`\\alpha_i` and foot COPs :math:`p_i \\in S_i`, eq. (1) reaches the
+    Minkowski sum :math:`R(\\alpha) = \\alpha_0 S_0 \\oplus \\alpha_1 S_1`
+    (:func:`realisable_set`). With the double-support facets (:func:`alpha_facets`, as rows) a
+    point is first tested against them (its interval of α₀ holds α₀: it is in the set); the
+    sum is built only when a point fails that test, and then once.
+
+    Args:
+        soles: the feet's (inner) sole polygons.
+        alpha: loads (n,), summing to 1, as Python floats.
+        facet_rows: :attr:`SupportGeometry.alpha_facet_rows` in double support, else None.
+    """
+
+    def __init__(
+        self,
+        soles: Sequence[ConvexPolygon],
+        alpha: Sequence[float],
+        facet_rows: Sequence[Sequence[float]] | None,
+    ) -> None:
+        self.soles, self.alpha = soles, alpha
+        self.facet_rows = facet_rows if len(alpha) == 2 else None
+        self._polygon: ConvexPolygon | None = None
+
+    def polygon(self) -> ConvexPolygon:
+        """:math:`R(\\alpha)` as a polygon (built on first use)."""
+        if self._polygon is None:
+            self._polygon = realisable_set(self.soles, np.asarray(self.alpha))
+        return self._polygon
+
+    def contains_xy(self, x: float, y: float) -> bool:
+        """Whether eq. (1) realises the COP (x, y) [m] with these loads."""
+        if self.facet_rows is not None:
+            interval = alpha_interval_xy(self.facet_rows, x, y)
+            a0 = self.alpha[0]
+            return interval is not None and interval[0] - 1e-12 <= a0 <= interval[1] + 1e-12
+        return self.polygon().contains_xy(x, y)
+
+    def project_xy(self, x: float, y: float) -> tuple[float, float]:
+        """The realisable point nearest (x, y) [m]: itself when it passes the facet test."""
+        if self.facet_rows is not None and self.contains_xy(x, y):
+            return x, y
+        return self.polygon().project_xy(x, y)
+
+    def contains(self, point: np.ndarray) -> bool:
+        """:meth:`contains_xy` of a point (2,)."""
+        return self.contains_xy(*as_xy(point))
+
+    def project(self, point: np.ndarray) -> np.ndarray:
+        """:meth:`project_xy` of a point (2,), as an array (2,)."""
+        return np.array(self.project_xy(*as_xy(point)))
 
 
 def compute_support_geometry(
@@ -317,17 +386,17 @@ class GeometryCache:
 
     def get(self, corners_xy: Sequence[np.ndarray], stance: Sequence[bool]) -> SupportGeometry:
         """The geometry for these feet (see the class docstring)."""
-        stance = tuple(bool(s) for s in stance)
+        stance = tuple(map(bool, stance))
         corners = np.asarray(corners_xy, float)
         current = self.current
         if current is None or current.stance != stance:
             return self._build(corners, stance)
-        on = np.array(stance)
-        moved = np.abs(corners - current.corners_xy).max(axis=(1, 2))  # per foot [m]
-        if float(moved[on].max()) <= self.tolerance:
-            if bool(np.all(on)) or float(moved[~on].max()) <= self.tolerance:
+        moved = np.abs(corners - current.corners_xy).max(axis=(1, 2)).tolist()  # per foot [m]
+        tolerance = self.tolerance
+        if max(m for m, on in zip(moved, stance, strict=True) if on) <= tolerance:
+            if all(m <= tolerance for m, on in zip(moved, stance, strict=True) if not on):
                 return current
-            return self._move_released(corners, on)
+            return self._move_released(corners, np.array(stance))
         refreshed = self._refresh(corners, stance)
         return refreshed if refreshed is not None else self._build(corners, stance)
 
@@ -342,7 +411,15 @@ class GeometryCache:
             for kept, stance, v, n in zip(current.soles_inner, on, inner, normals, strict=True)
         )
         kept_corners = np.where(on[:, None, None], current.corners_xy, corners)
-        self.current = replace(current, corners_xy=kept_corners, soles_inner=soles_inner)
+        self.current = SupportGeometry(
+            current.stance,
+            kept_corners,
+            current.sp,
+            current.sz,
+            soles_inner,
+            current.sp_inner,
+            current.facet_index,
+        )
         return self.current
 
     def _build(self, corners: np.ndarray, stance: tuple[bool, ...]) -> SupportGeometry:

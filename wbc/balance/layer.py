@@ -24,7 +24,7 @@ Order within a tick, and why:
    measured now (closed loop: a push that goes on after :math:`t_0` is corrected), in single
    support kept ``step_cop_margin`` further inside the support sole. It is then
    moved to the nearest point eq. (1) can realise with the applied α
-   (:func:`~wbc.balance.geometry.realisable_cop`), so that the distribution can apply α as
+   (:class:`~wbc.balance.geometry.RealisableCop`), so that the distribution can apply α as
    it is and the COP together.
 """
 
@@ -34,20 +34,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wbc.balance.alpha import alpha_from_beta_gamma, beta, gamma, geometric_alpha
-from wbc.balance.cases import BalanceCase, classify
-from wbc.balance.geometry import (
-    GeometryCache,
-    SupportGeometry,
-    alpha_interval,
-    realisable_cop,
-    realisable_set,
-)
-from wbc.balance.lip import cop_for_icp_rate, correction_force, icp, omega0, touchdown_gain
-from wbc.balance.polygon import ConvexPolygon
+from wbc.balance.alpha import alpha_from_beta_gamma, beta_gamma_xy, geometric_alpha
+from wbc.balance.cases import BalanceCase, classify_xy
+from wbc.balance.geometry import GeometryCache, RealisableCop, SupportGeometry, alpha_interval_xy
+from wbc.balance.lip import cop_for_icp_rate_xy, correction_force_xy, omega0, touchdown_gain
+from wbc.balance.polygon import ConvexPolygon, as_xy
 from wbc.balance.reach import reachable_com_height
 from wbc.balance.step_planner import StepPlan, plan_step
-from wbc.balance.wrench import actuator_wrench, correction_wrench, limit_to_support
+from wbc.balance.wrench import actuator_wrench_values, limit_to_support_values
 from wbc.config.balance import BalanceParams
 
 __all__ = ["BalanceLayer", "BalanceOutput", "FeetState"]
@@ -144,7 +138,7 @@ class BalanceLayer:
         self.params = params or BalanceParams()
         self.plan: StepPlan | None = None
         self.z_ref: float | None = None
-        self._alpha_last: np.ndarray | None = None
+        self._alpha_last: float | None = None  # α₀
         self._cop_last: np.ndarray | None = None
         self._t_last: float | None = None
         self._step_sole_cache: tuple[ConvexPolygon, StepPlan | None, ConvexPolygon] | None = None
@@ -180,18 +174,24 @@ class BalanceLayer:
         may_step: bool = True,
     ) -> BalanceOutput:
         """One tick of the layer (see module docstring); ``may_step`` False: no new step is
-        planned in case 3 (the ICP is brought back toward the SZ as in case 2)."""
+        planned in case 3 (the ICP is brought back toward the SZ as in case 2).
+
+        The ground-plane work runs on Python floats (points as x, y pairs); the output's arrays
+        are built once at the end."""
         p = self.params
+        cx, cy, cz = np.asarray(com, float).tolist()
+        vx, vy, vz = np.asarray(comd, float).tolist()
         if self.z_ref is None:
-            self.z_ref = float(com[2])
-        w0 = omega0(float(com[2]), p.g)
-        xi = icp(com[:2], comd[:2], w0)
+            self.z_ref = cz
+        w0 = omega0(cz, p.g)
+        x, y = cx + vx / w0, cy + vy / w0  # the ICP, eq. (2)
         geometry = self.geometry.get(feet.corners_xy, feet.stance)
         sp, sz = geometry.sp, geometry.sz
         soles_inner, sp_inner = geometry.soles_inner, geometry.sp_inner
-        case = classify(xi, sp, sz)
+        case = classify_xy(x, y, sp, sz)
         double = all(feet.stance)
         if self.plan is None and case is BalanceCase.OUTSIDE_SP and double and may_step:
+            xi = np.array([x, y])
             support = int(np.argmin(np.linalg.norm(feet.centers_xy - xi, axis=1)))
             # X_COP,0 of eq. (7): the support sole's point nearest the ICP (what the single
             # support can hold), or the COP applied at t0 (the last tick's), ``plan_cop``.
@@ -201,55 +201,52 @@ class BalanceLayer:
             self.plan = plan_step(
                 t, xi, cop0, w0, p.t_s, feet.centers_xy, float(feet.yaw[support]), p.step_limits
             )
+        plan = self.plan
         k_icp = p.k_icp
         open_loop = p.mode == "open_loop"
-        if self.plan is not None and open_loop:
-            icp_d = self.plan.icp_predicted
-        elif self.plan is not None:
-            icp_d = self.plan.icp_target
+        if plan is not None and open_loop:
+            x_d, y_d = as_xy(plan.icp_predicted)
+        elif plan is not None:
+            x_d, y_d = as_xy(plan.icp_target)
             # Eq. (10) with the gain that makes eq. (7) hold at touchdown, from the ICP now.
-            k_icp = touchdown_gain(w0, self.plan.t_touchdown - t, p.k_icp)
+            k_icp = touchdown_gain(w0, plan.t_touchdown - t, p.k_icp)
         elif case is BalanceCase.OUTSIDE_SZ or case is BalanceCase.OUTSIDE_SP:
-            icp_d = sz.project(xi)
+            x_d, y_d = sz.project_xy(x, y)
         else:
-            icp_d = xi.copy()
-        cop_raw = cop_for_icp_rate(xi, icp_d, w0, k_icp)
-        if self.plan is not None and open_loop:
-            cop_raw = self.plan.cop_t0  # open_loop: held open loop where eq. (7) assumed it
+            x_d, y_d = x, y
+        cop_raw = cop_for_icp_rate_xy(x, y, x_d, y_d, w0, k_icp)
+        if plan is not None and open_loop:
+            cop_raw = as_xy(plan.cop_t0)  # open_loop: held open loop where eq. (7) assumed it
 
-        f0, f1 = feet.centers_xy
-        b = beta(xi, f0, f1)
-        gam = gamma(xi, f0, f1, sp) if double else 0.0
+        (f0x, f0y), (f1x, f1y) = np.asarray(feet.centers_xy, float).tolist()
+        b0, gam = beta_gamma_xy(x, y, f0x, f0y, f1x, f1y, sp if double else None)
         if not double:
             alpha_law = np.array([1.0, 0.0]) if feet.stance[0] else np.array([0.0, 1.0])
         elif p.alpha_law == "geometric":
-            alpha_law = geometric_alpha(com[:2], f0, f1)
+            alpha_law = geometric_alpha((cx, cy), (f0x, f0y), (f1x, f1y))  # type: ignore[arg-type]
         else:
-            alpha_law = alpha_from_beta_gamma(float(b[0]), gam, p.lam, p.alpha_blend)
-        realisable: _RealisableCop | ConvexPolygon = sp_inner
+            alpha_law = alpha_from_beta_gamma(b0, gam, p.lam, p.alpha_blend)
+        realisable: RealisableCop | ConvexPolygon = sp_inner
         if open_loop:
             alpha = np.array(alpha_law, float)
-            cop_d = sp_inner.project(cop_raw)
+            cop_d = sp_inner.project_xy(*cop_raw)
         else:
+            facets = geometry.alpha_facet_rows if double else None
             interval = None
-            if double and self.plan is None and p.alpha_hold_gain > 0.0:
-                hold = sp_inner.project(cop_for_icp_rate(xi, icp_d, w0, p.alpha_hold_gain))
-                interval = alpha_interval(geometry.alpha_facets, hold)
-            alpha = self._applied_alpha(t, alpha_law, feet.stance, interval)
-            facets = geometry.alpha_facets if double else None
-            realisable = _RealisableCop(soles_inner, alpha, facets)
-            if not double and self.plan is not None and p.step_cop_margin > 0.0:
+            if facets is not None and plan is None and p.alpha_hold_gain > 0.0:
+                hold = cop_for_icp_rate_xy(x, y, x_d, y_d, w0, p.alpha_hold_gain)
+                interval = alpha_interval_xy(facets, *sp_inner.project_xy(*hold))
+            alpha_values = self._applied_alpha(t, alpha_law.tolist(), feet.stance, interval)
+            alpha = np.array(alpha_values)
+            realisable = RealisableCop(soles_inner, alpha_values, facets)
+            if not double and plan is not None and p.step_cop_margin > 0.0:
                 realisable = self._step_sole(sp_inner)
-            cop_d = (
-                realisable.project(cop_raw)
-                if not double
-                else realisable_cop(soles_inner, alpha, cop_raw, facets)
-            )
+            cop_d = realisable.project_xy(*cop_raw)
         z_hold = self.z_ref
         if feet.hips_world is not None and feet.ankles_world is not None:
             z_reach = reachable_com_height(
-                com,
-                xi,
+                (cx, cy, cz),
+                (x, y),
                 feet.hips_world,
                 feet.ankles_world,
                 feet.stance,
@@ -257,43 +254,43 @@ class BalanceLayer:
                 p.leg_extension,
             )
             z_hold = max(min(self.z_ref, z_reach), self.z_ref - p.max_lowering)
-        f_corr = correction_force(self.mass, com[:2], cop_d, float(com[2]), p.g)
-        w_corr = correction_wrench(f_corr)
-        w_act = actuator_wrench(
-            w_corr,
+        force_xy = correction_force_xy(self.mass, cx, cy, cop_d[0], cop_d[1], cz, p.g)
+        w_act = actuator_wrench_values(
+            force_xy,
             self.mass,
-            float(com[2]),
-            float(comd[2]),
+            cz,
+            vz,
             z_hold,
             trunk_rotation,
-            trunk_omega_world,
+            np.asarray(trunk_omega_world, float).tolist(),
             p.kz,
             p.dz,
             p.k_rot,
             p.d_rot,
             p.g,
         )
-        if p.trunk_priority and (self.plan is None or not p.icp_priority_in_step):
-            w_act = limit_to_support(w_act, com, realisable)
-        self._cop_last = cop_d
+        if p.trunk_priority and (plan is None or not p.icp_priority_in_step):
+            w_act = limit_to_support_values(w_act, (cx, cy, cz), realisable)
+        cop_d_array = np.array(cop_d)
+        self._cop_last = cop_d_array
         return BalanceOutput(
             t=t,
             omega0=w0,
-            com=np.array(com, float),
-            comd=np.array(comd, float),
-            icp=xi,
-            icp_d=np.asarray(icp_d, float),
-            cop_d_raw=cop_raw,
-            cop_d=cop_d,
+            com=np.array((cx, cy, cz)),
+            comd=np.array((vx, vy, vz)),
+            icp=np.array((x, y)),
+            icp_d=np.array((x_d, y_d)),
+            cop_d_raw=np.array(cop_raw),
+            cop_d=cop_d_array,
             case=case,
             sp=sp,
             sz=sz,
             alpha=alpha,
-            beta=b,
+            beta=np.array((b0, 1.0 - b0)),
             gamma=gam,
-            w_corr=w_corr,
-            w_act=w_act,
-            plan=self.plan,
+            w_corr=np.array((force_xy[0], force_xy[1], 0.0, 0.0, 0.0, 0.0)),
+            w_act=np.array(w_act),
+            plan=plan,
             alpha_law=alpha_law,
             k_icp=k_icp,
             alpha_realised=not open_loop,
@@ -315,10 +312,10 @@ class BalanceLayer:
     def _applied_alpha(
         self,
         t: float,
-        alpha_law: np.ndarray,
+        alpha_law: list[float],
         stance: tuple[bool, bool],
         hold: tuple[float, float] | None = None,
-    ) -> np.ndarray:
+    ) -> tuple[float, float]:
         """α applied this tick (module docstring, step 2), remembered for the next one.
 
         .. math:: \\alpha_0(t) = \\alpha_0(t - \\Delta t)
@@ -334,49 +331,22 @@ class BalanceLayer:
         """
         p = self.params
         if not all(stance):
-            alpha = np.array(alpha_law, float)
+            alpha = (alpha_law[0], alpha_law[1])
         else:
             rate = p.alpha_rate
             if self.plan is not None:
                 target0 = 1.0 if self.plan.support == 0 else 0.0
                 rate = p.alpha_shift_rate
             else:
-                target0 = min(1.0 - p.alpha_min, max(p.alpha_min, float(alpha_law[0])))
+                target0 = min(1.0 - p.alpha_min, max(p.alpha_min, alpha_law[0]))
             last, t_last = self._alpha_last, self._t_last
             if last is None or t_last is None or t <= t_last:
                 a0 = target0
             else:
                 step = rate * (t - t_last)
-                a0 = float(last[0]) + min(step, max(-step, target0 - float(last[0])))
+                a0 = last + min(step, max(-step, target0 - last))
             if hold is not None:  # the COP keeps its hold on the ICP (``alpha_hold_gain``)
                 a0 = min(hold[1], max(hold[0], a0))
-            alpha = np.array([a0, 1.0 - a0])
-        self._alpha_last, self._t_last = alpha, t
+            alpha = (a0, 1.0 - a0)
+        self._alpha_last, self._t_last = alpha[0], t
         return alpha
-
-
-class _RealisableCop:
-    """The COPs eq. (1) can realise with the applied α, as the polygon interface
-    :func:`~wbc.balance.wrench.limit_to_support` needs (``contains``, ``project``); the
-    Minkowski sum is built only if a point is outside the cheap facet test."""
-
-    def __init__(
-        self, soles: tuple[ConvexPolygon, ...], alpha: np.ndarray, facets: np.ndarray | None
-    ) -> None:
-        self.soles, self.alpha, self.facets = soles, alpha, facets
-        self._polygon: ConvexPolygon | None = None
-
-    def _set(self) -> ConvexPolygon:
-        if self._polygon is None:
-            self._polygon = realisable_set(self.soles, self.alpha)
-        return self._polygon
-
-    def project(self, point: np.ndarray) -> np.ndarray:
-        return self._set().project(point)
-
-    def contains(self, point: np.ndarray) -> bool:
-        if self.facets is not None:
-            interval = alpha_interval(self.facets, point)
-            a0 = float(self.alpha[0])
-            return interval is not None and interval[0] - 1e-12 <= a0 <= interval[1] + 1e-12
-        return self._set().contains(point)

@@ -22,7 +22,9 @@ __all__ = [
     "GRAVITY",
     "com_acceleration",
     "cop_for_icp_rate",
+    "cop_for_icp_rate_xy",
     "correction_force",
+    "correction_force_xy",
     "icp",
     "icp_extrapolate",
     "omega0",
@@ -74,6 +76,17 @@ def cop_for_icp_rate(
     return icp_xy - (k_icp / w0) * (np.asarray(icp_desired) - icp_xy)
 
 
+def cop_for_icp_rate_xy(
+    x: float, y: float, x_d: float, y_d: float, w0: float, k_icp: float
+) -> tuple[float, float]:
+    """:func:`cop_for_icp_rate` on Python floats: the COP for the ICP (x, y) and the desired
+    ICP (x_d, y_d) [m], :math:`p = \\xi - (K_{ICP}/\\omega_0)(\\xi^d - \\xi)`."""
+    if k_icp <= 0.0:
+        raise ValueError(f"K_ICP must be > 0 (eq. 10), got {k_icp}")
+    gain = k_icp / w0
+    return x - gain * (x_d - x), y - gain * (y_d - y)
+
+
 def com_acceleration(com_xy: np.ndarray, cop: np.ndarray, w0: float) -> np.ndarray:
     """Horizontal COM acceleration the COP creates, eq. (3)/(11) [m/s²].
 
@@ -92,6 +105,17 @@ def correction_force(
     if z_com <= 0.0:
         raise ValueError(f"COM height must be > 0, got {z_com}")
     return (mass * g / z_com) * (np.asarray(com_xy) - np.asarray(cop))
+
+
+def correction_force_xy(
+    mass: float, x: float, y: float, cop_x: float, cop_y: float, z_com: float, g: float = GRAVITY
+) -> tuple[float, float]:
+    """:func:`correction_force` on Python floats, for the COM ground point (x, y) and the COP
+    [m]: :math:`F_{corr} = (m g / z_{COM}) (x - p)` [N]."""
+    if z_com <= 0.0:
+        raise ValueError(f"COM height must be > 0, got {z_com}")
+    stiffness = mass * g / z_com
+    return stiffness * (x - cop_x), stiffness * (y - cop_y)
 
 
 def touchdown_gain(w0: float, time_left: float, k_max: float) -> float:

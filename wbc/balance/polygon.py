@@ -21,19 +21,25 @@ _EPS = 1e-12
 
 
 def project_onto_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Closest point of segment [a, b] to p.
+    """Closest point of segment [a, b] to p (:func:`segment_point_xy` on arrays) (2,)."""
+    return np.array(segment_point_xy(*as_xy(p), *as_xy(a), *as_xy(b)))
+
+
+def segment_point_xy(
+    px: float, py: float, ax: float, ay: float, bx: float, by: float
+) -> tuple[float, float]:
+    """Closest point of segment [a, b] to p, on Python floats.
 
     .. math::
        \\mathrm{proj}(p) = a + s\\,(b - a), \\qquad
        s = \\mathrm{clip}\\left(\\frac{(p-a)\\cdot(b-a)}{|b-a|^2}, 0, 1\\right)
     """
-    (px, py), (ax, ay), (bx, by) = as_xy(p), as_xy(a), as_xy(b)
     abx, aby = bx - ax, by - ay
     denom = abx * abx + aby * aby
     if denom < _EPS:
-        return np.array([ax, ay])
+        return ax, ay
     s = min(1.0, max(0.0, ((px - ax) * abx + (py - ay) * aby) / denom))
-    return np.array([ax + s * abx, ay + s * aby])
+    return ax + s * abx, ay + s * aby
 
 
 @dataclass(frozen=True)
@@ -113,62 +119,91 @@ class ConvexPolygon:
         from vertex i to i + 1), e.g. a sole shrunk by a margin, whose edges keep their
         directions: :attr:`halfplanes` is then not recomputed."""
         polygon = cls(vertices)
-        offsets = np.einsum("ij,ij->i", normals, vertices)
-        polygon.__dict__["halfplanes"] = (normals, offsets)  # the cached_property's slot
+        polygon.__dict__["_halfplane_rows"] = tuple(  # the cached_property's slot
+            (nx, ny, nx * vx + ny * vy)
+            for (nx, ny), (vx, vy) in zip(normals.tolist(), vertices.tolist(), strict=True)
+        )
         return polygon
 
     # --- queries -------------------------------------------------------------------------------
     # The queries run on every control tick on polygons of a handful of vertices: they loop over
     # the edges in Python floats (the rows below, built once per polygon), which for n ≤ 8 is
-    # several times cheaper than the equivalent NumPy calls on (n, 2) arrays.
+    # several times cheaper than the equivalent NumPy calls on (n, 2) arrays. The ``*_xy``
+    # methods take and give Python floats (no array built per call).
     @cached_property
     def halfplanes(self) -> tuple[np.ndarray, np.ndarray]:
         """Inward unit edge normals N (n, 2) and offsets c (n,): the distance of p to edge i's
-        line is :math:`N_i p - c_i`, positive inside (proper polygons only; built once)."""
-        v = self.vertices
-        e = _next(v) - v
-        normals = np.column_stack([-e[:, 1], e[:, 0]]) / np.linalg.norm(e, axis=1)[:, None]
-        return normals, np.einsum("ij,ij->i", normals, v)
+        line is :math:`N_i p - c_i`, positive inside (proper polygons only; built once).
+
+        Raises:
+            ValueError: a degenerate polygon (no interior).
+        """
+        rows = self._halfplane_rows
+        if rows is None:
+            raise ValueError("a degenerate polygon has no half-planes")
+        table = np.array(rows)
+        return np.ascontiguousarray(table[:, :2]), np.ascontiguousarray(table[:, 2])
 
     @cached_property
-    def _halfplane_rows(self) -> list[tuple[float, float, float]]:
-        """:attr:`halfplanes` as rows ``(N_x, N_y, c)`` of Python floats."""
-        normals, offsets = self.halfplanes
-        return [(nx, ny, c) for (nx, ny), c in zip(normals.tolist(), offsets.tolist(), strict=True)]
+    def _halfplane_rows(self) -> tuple[tuple[float, float, float], ...] | None:
+        """:attr:`halfplanes` as rows ``(N_x, N_y, c)`` of Python floats, None when degenerate:
+        :math:`N_i = (-ab_y, ab_x)/|ab|` for the CCW edge :math:`ab` from vertex i,
+        :math:`c_i = N_i \\cdot a`."""
+        if self.is_degenerate:
+            return None
+        rows = []
+        for ax, ay, abx, aby, _ in self.edge_rows:
+            length = math.sqrt(abx * abx + aby * aby)
+            nx, ny = -aby / length, abx / length
+            rows.append((nx, ny, nx * ax + ny * ay))
+        return tuple(rows)
 
     @cached_property
-    def _segment_rows(self) -> list[tuple[float, float, float, float, float]]:
-        """Boundary segments as rows ``(a_x, a_y, ab_x, ab_y, 1/|ab|²)`` (one for a segment)."""
+    def edge_rows(self) -> tuple[tuple[float, float, float, float, float], ...]:
+        """Boundary segments as rows ``(a_x, a_y, ab_x, ab_y, 1/|ab|²)`` of Python floats,
+        counter-clockwise (one for a segment or a point)."""
         v = self.vertices.tolist()
         pairs = list(zip(v, v[1:] + v[:1], strict=True)) if len(v) > 2 else [(v[0], v[-1])]
         rows = []
         for (ax, ay), (bx, by) in pairs:
             abx, aby = bx - ax, by - ay
             rows.append((ax, ay, abx, aby, 1.0 / max(abx * abx + aby * aby, 1e-300)))
-        return rows
+        return tuple(rows)
 
-    def _min_line_distance(self, x: float, y: float) -> float:
-        """:math:`\\min_i N_i p - c_i`: > 0 strictly inside a proper polygon."""
-        return min(nx * x + ny * y - c for nx, ny, c in self._halfplane_rows)
+    @cached_property
+    def _single_point(self) -> tuple[float, float] | None:
+        """The vertex of a one-point polygon, else None."""
+        v = self.vertices
+        return (float(v[0, 0]), float(v[0, 1])) if len(v) == 1 else None
 
     def _nearest_boundary(self, x: float, y: float) -> tuple[float, float, float]:
         """Closest boundary point (x, y) and its squared distance: the nearest edge projection
         :math:`a + \\mathrm{clip}((p - a) \\cdot ab / |ab|^2, 0, 1)\\, ab` (first on ties)."""
-        best = (0.0, 0.0, math.inf)
-        for ax, ay, abx, aby, inv in self._segment_rows:
+        best_x = best_y = 0.0
+        best_d2 = math.inf
+        for ax, ay, abx, aby, inv in self.edge_rows:
             s = ((x - ax) * abx + (y - ay) * aby) * inv
             s = 0.0 if s < 0.0 else (1.0 if s > 1.0 else s)
             cx, cy = ax + s * abx, ay + s * aby
             d2 = (cx - x) * (cx - x) + (cy - y) * (cy - y)
-            if d2 < best[2]:
-                best = (cx, cy, d2)
-        return best
+            if d2 < best_d2:
+                best_x, best_y, best_d2 = cx, cy, d2
+        return best_x, best_y, best_d2
 
     def contains(self, p: np.ndarray, tolerance: float = 1e-9) -> bool:
         """True if p (2,) is inside or on the boundary (within ``tolerance`` [m])."""
-        x, y = as_xy(p)
-        if not self.is_degenerate and self._min_line_distance(x, y) >= 0.0:
-            return True
+        return self.contains_xy(*as_xy(p), tolerance)
+
+    def contains_xy(self, x: float, y: float, tolerance: float = 1e-9) -> bool:
+        """:meth:`contains` on Python floats: every :math:`N_i p - c_i \\ge 0`, else the
+        distance to the boundary within ``tolerance`` [m]."""
+        rows = self._halfplane_rows
+        if rows is not None:
+            for nx, ny, c in rows:
+                if nx * x + ny * y - c < 0.0:
+                    break
+            else:
+                return True
         return self._signed_distance(x, y) >= -tolerance
 
     def boundary_point(self, p: np.ndarray) -> np.ndarray:
@@ -187,27 +222,35 @@ class ConvexPolygon:
         return self._signed_distance(*as_xy(p))
 
     def _signed_distance(self, x: float, y: float) -> float:
-        if not self.is_degenerate:
-            inside = self._min_line_distance(x, y)
+        rows = self._halfplane_rows
+        if rows is not None:
+            inside = min([nx * x + ny * y - c for nx, ny, c in rows])
             if inside > 0.0:  # inside a convex polygon: the nearest edge line is the boundary
                 return inside
-        if len(self.vertices) == 1:
-            vx, vy = self.vertices[0].tolist()
-            return -math.hypot(x - vx, y - vy)
+        point = self._single_point
+        if point is not None:
+            return -math.hypot(x - point[0], y - point[1])
         return -math.sqrt(self._nearest_boundary(x, y)[2])
-
-    def _strictly_inside(self, p: np.ndarray) -> bool:
-        return self._min_line_distance(*as_xy(p)) > 0.0
 
     def project(self, p: np.ndarray) -> np.ndarray:
         """Euclidean projection of p onto the polygon (p itself when inside) (2,)."""
-        x, y = as_xy(p)
-        if not self.is_degenerate and self._min_line_distance(x, y) > 0.0:
-            return np.array([x, y])
-        if len(self.vertices) == 1:
-            return self.vertices[0].copy()
+        return np.array(self.project_xy(*as_xy(p)))
+
+    def project_xy(self, x: float, y: float) -> tuple[float, float]:
+        """:meth:`project` on Python floats: (x, y) itself when every :math:`N_i p - c_i > 0`,
+        else the nearest boundary point."""
+        rows = self._halfplane_rows
+        if rows is not None:
+            for nx, ny, c in rows:
+                if nx * x + ny * y - c <= 0.0:
+                    break
+            else:
+                return x, y
+        point = self._single_point
+        if point is not None:
+            return point
         bx, by, _ = self._nearest_boundary(x, y)
-        return np.array([bx, by])
+        return bx, by
 
     def shrunk(self, margin: float) -> ConvexPolygon:
         """The inner parallel polygon: points at least ``margin`` [m] inside every edge.

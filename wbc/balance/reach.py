@@ -19,6 +19,8 @@ extension allowed. The height reference is the smallest of these bounds and the 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -26,8 +28,8 @@ __all__ = ["reachable_com_height"]
 
 
 def reachable_com_height(
-    com: np.ndarray,
-    target_xy: np.ndarray,
+    com: np.ndarray | Sequence[float],
+    target_xy: np.ndarray | Sequence[float],
     hips_world: np.ndarray,
     ankles_world: np.ndarray,
     stance: tuple[bool, ...],
@@ -51,9 +53,9 @@ def reachable_com_height(
     """
     reach = extension * leg_length
     bound = math.inf
-    cx, cy, cz = np.asarray(com, float).tolist()
-    tx, ty = np.asarray(target_xy, float).tolist()
-    hips, ankles = np.asarray(hips_world, float).tolist(), np.asarray(ankles_world, float).tolist()
+    cx, cy, cz = _floats(com)
+    tx, ty = _floats(target_xy)
+    hips, ankles = _floats(hips_world), _floats(ankles_world)
     for (hx, hy, hz), (ax, ay, az), on in zip(hips, ankles, stance, strict=True):
         if not on:
             continue
@@ -61,3 +63,10 @@ def reachable_com_height(
         vertical = math.sqrt(max(reach * reach - d * d, 0.0))
         bound = min(bound, az - (hz - cz) + vertical)
     return bound
+
+
+def _floats(values: np.ndarray | Sequence[float]) -> list[Any]:
+    """An array as (nested) lists of Python floats; a list or tuple is taken as it is."""
+    if isinstance(values, list | tuple):
+        return list(values)
+    return np.asarray(values, float).tolist()  # type: ignore[no-any-return]

@@ -8,6 +8,7 @@ step extrapolation of eq. (7) (numerically integrated) are recomputed independen
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -87,6 +88,12 @@ def test_at_rest_at_centre() -> None:
     assert out.sp.area == pytest.approx(4 * SP_BOX.prod(), rel=1e-12)
     assert out.sz.area == pytest.approx(4 * SZ_BOX.prod(), rel=1e-12)
     assert out.sp_inner.area == pytest.approx(4 * INNER_BOX.prod(), rel=1e-12)
+
+
+def test_output_sets_every_field() -> None:
+    out = run(BalanceLayer(MASS), 0.0, np.array([0.03, 0.02]))
+    assert set(vars(out)) == {f.name for f in dataclasses.fields(BalanceOutput)}
+    assert dataclasses.replace(out, k_icp=1.0).k_icp == 1.0
 
 
 def test_moving_inside_sz_no_correction() -> None:

@@ -391,10 +391,18 @@ class GeometryCache:
         current = self.current
         if current is None or current.stance != stance:
             return self._build(corners, stance)
-        moved = np.abs(corners - current.corners_xy).max(axis=(1, 2)).tolist()  # per foot [m]
+        gaps = corners - current.corners_xy
+        moved = np.abs(gaps, out=gaps).max(axis=(1, 2)).tolist()  # per foot [m]
         tolerance = self.tolerance
-        if max(m for m, on in zip(moved, stance, strict=True) if on) <= tolerance:
-            if all(m <= tolerance for m, on in zip(moved, stance, strict=True) if not on):
+        stance_kept = released_kept = True  # no stance / released foot moved beyond tolerance
+        for m, on in zip(moved, stance, strict=True):
+            if not m <= tolerance:
+                if on:
+                    stance_kept = False
+                else:
+                    released_kept = False
+        if stance_kept:
+            if released_kept:
                 return current
             return self._move_released(corners, np.array(stance))
         refreshed = self._refresh(corners, stance)

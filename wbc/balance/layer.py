@@ -31,6 +31,7 @@ Order within a tick, and why:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -122,6 +123,15 @@ class BalanceOutput:
     soles_inner: tuple[ConvexPolygon, ...] = ()
     sp_inner: ConvexPolygon | None = None
     geometry: SupportGeometry | None = None
+
+
+def _balance_output(**fields: Any) -> BalanceOutput:
+    """A :class:`BalanceOutput` from every one of its fields, set at once in the instance dict
+    (the frozen dataclass's ``__init__`` sets each of its 24 fields with ``object.__setattr__``,
+    most of the record's cost on a control tick; it has no post-init to run)."""
+    out = object.__new__(BalanceOutput)
+    out.__dict__.update(fields)
+    return out
 
 
 class BalanceLayer:
@@ -273,7 +283,7 @@ class BalanceLayer:
             w_act = limit_to_support_values(w_act, (cx, cy, cz), realisable)
         cop_d_array = np.array(cop_d)
         self._cop_last = cop_d_array
-        return BalanceOutput(
+        return _balance_output(
             t=t,
             omega0=w0,
             com=np.array((cx, cy, cz)),

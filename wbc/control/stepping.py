@@ -144,10 +144,22 @@ class SteppingLogic:
         """
         if self.anchors is None:
             self.anchors = np.array(sole_positions, dtype=float)
-        contacts = self._advance(t, plan, normal_force, sole_positions, sole_yaws)
-        if contacts.touchdown and plan is not None:
-            self.anchors[plan.swing] = sole_positions[plan.swing]
-        return replace(contacts, anchors=self.anchors.copy())
+        return self._advance(t, plan, normal_force, sole_positions, sole_yaws)
+
+    def _contacts(
+        self,
+        phase: Phase,
+        stance: tuple[bool, bool],
+        alpha_min_support: float,
+        support: int | None,
+        swing: SwingTarget | None,
+        touchdown: bool = False,
+    ) -> ContactPlan:
+        """The tick's :class:`ContactPlan`, with a copy of the anchors."""
+        assert self.anchors is not None
+        return ContactPlan(
+            phase, stance, alpha_min_support, support, swing, touchdown, self.anchors.copy()
+        )
 
     def _advance(
         self,
@@ -160,7 +172,7 @@ class SteppingLogic:
         p = self.params
         if self.phase is Phase.DOUBLE_SUPPORT:
             if plan is None:
-                return ContactPlan(Phase.DOUBLE_SUPPORT, (True, True), 0.0, None, None)
+                return self._contacts(Phase.DOUBLE_SUPPORT, (True, True), 0.0, None, None)
             self._enter(Phase.WEIGHT_SHIFT, t)
         if plan is None:
             raise WbcError("stepping: a step is in progress but the layer has no step plan")
@@ -184,7 +196,7 @@ class SteppingLogic:
                 )
                 self._enter(Phase.SWING, t)
             else:
-                return ContactPlan(
+                return self._contacts(
                     Phase.WEIGHT_SHIFT, (True, True), 0.5 + 0.5 * ramp, support, None
                 )
 
@@ -197,32 +209,35 @@ class SteppingLogic:
             s = traj.phase(t)
             if (s >= p.early_touchdown and loaded) or s >= 1.0:
                 if loaded:
-                    return self._touchdown(t, support)
+                    return self._touchdown(t, plan.swing, sole_positions)
                 self._enter(Phase.LANDING, t)
                 self._landing_start = traj.end.copy()
             else:
                 pos, vel, acc = traj.sample(t)
                 target = SwingTarget(swing, pos, vel, acc, self._swing_yaw)
-                return ContactPlan(Phase.SWING, stance_single, 1.0, support, target)
+                return self._contacts(Phase.SWING, stance_single, 1.0, support, target)
 
         # LANDING: press the sole down slowly until the ground carries it.
         if loaded or t - self._t_phase >= p.landing_time:
-            return self._touchdown(t, support)
+            return self._touchdown(t, plan.swing, sole_positions)
         if self._landing_start is None:
             raise WbcError("stepping: landing phase without a landing point")
         depth = p.landing_speed * (t - self._t_phase)
         pos = self._landing_start - np.array([0.0, 0.0, depth])
         vel = np.array([0.0, 0.0, -p.landing_speed])
         target = SwingTarget(swing, pos, vel, np.zeros(3), self._swing_yaw)
-        return ContactPlan(Phase.LANDING, stance_single, 1.0, support, target)
+        return self._contacts(Phase.LANDING, stance_single, 1.0, support, target)
 
     def _enter(self, phase: Phase, t: float) -> None:
         self.phase = phase
         self._t_phase = t
 
-    def _touchdown(self, t: float, support: int) -> ContactPlan:
+    def _touchdown(self, t: float, swing: int, sole_positions: np.ndarray) -> ContactPlan:
+        """Double support on the new feet; the landed sole is anchored where it is."""
         self._enter(Phase.DOUBLE_SUPPORT, t)
         self._trajectory = None
         self.steps_taken += 1
         self.steps_in_row += 1
-        return ContactPlan(Phase.DOUBLE_SUPPORT, (True, True), 0.0, None, None, touchdown=True)
+        assert self.anchors is not None
+        self.anchors[swing] = sole_positions[swing]
+        return self._contacts(Phase.DOUBLE_SUPPORT, (True, True), 0.0, None, None, touchdown=True)

@@ -17,6 +17,7 @@ interval of α₀ at a given x off them.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -291,13 +292,17 @@ def compute_support_geometry(
 
 
 def inner_soles(corners_xy: np.ndarray, margin: float) -> np.ndarray:
-    """Each convex sole polygon shrunk by ``margin`` (see :func:`inner_soles_and_normals`)."""
-    return inner_soles_and_normals(corners_xy, margin)[0]
+    """Each convex sole polygon shrunk by ``margin`` (n_feet, k, 2) (see
+    :func:`inner_soles_and_normals`)."""
+    return np.array(inner_soles_and_normals(np.asarray(corners_xy, float).tolist(), margin)[0])
 
 
-def inner_soles_and_normals(corners_xy: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
+def inner_soles_and_normals(
+    corners_xy: list[list[list[float]]], margin: float
+) -> tuple[list[list[tuple[float, float]]], list[list[tuple[float, float]]]]:
     """Each convex sole polygon (n_feet, k, 2), CCW, shrunk by ``margin`` [m] on every side, and
-    its inward unit edge normals (n_feet, k, 2) (the inner edges keep the outer directions).
+    its inward unit edge normals (n_feet, k, 2) (the inner edges keep the outer directions), as
+    nested lists of Python floats (a dozen points: cheaper than NumPy).
 
     Vertex i of the inner polygon is where the offset lines of its two edges meet:
 
@@ -305,48 +310,49 @@ def inner_soles_and_normals(corners_xy: np.ndarray, margin: float) -> tuple[np.n
 
     (inward unit normals :math:`n`), exact while no edge vanishes (margin below half the sole).
     """
-    following, preceding = _shifts(corners_xy.shape[-2])
-    edges = corners_xy[..., following, :] - corners_xy
-    normals = edges[..., ::-1] * _ROT90  # (-e_y, e_x): the inward normal of a CCW edge
-    normals /= np.sqrt(np.sum(normals * normals, axis=-1, keepdims=True))
-    previous = normals[..., preceding, :]
-    scale = margin / (1.0 + np.sum(previous * normals, axis=-1, keepdims=True))
-    return corners_xy + scale * (previous + normals), normals
-
-
-_ROT90 = np.array([-1.0, 1.0])
-_SHIFT_CACHE: dict[int, tuple[np.ndarray, np.ndarray]] = {}
-
-
-def _shifts(k: int) -> tuple[np.ndarray, np.ndarray]:
-    """Index arrays of the next and the previous vertex of a k-gon."""
-    if k not in _SHIFT_CACHE:
-        index = np.arange(k)
-        _SHIFT_CACHE[k] = ((index + 1) % k, (index - 1) % k)
-    return _SHIFT_CACHE[k]
+    inner_feet, normal_feet = [], []
+    for corners in corners_xy:
+        normals = []
+        for (ax, ay), (bx, by) in zip(corners, corners[1:] + corners[:1], strict=True):
+            ex, ey = bx - ax, by - ay
+            length = math.sqrt(ey * ey + ex * ex)
+            normals.append((-ey / length, ex / length))  # the inward normal of a CCW edge
+        inner = []
+        previous = normals[-1:] + normals[:-1]
+        for (cx, cy), (px, py), (nx, ny) in zip(corners, previous, normals, strict=True):
+            scale = margin / (1.0 + (px * nx + py * ny))
+            inner.append((cx + scale * (px + nx), cy + scale * (py + ny)))
+        inner_feet.append(inner)
+        normal_feet.append(normals)
+    return inner_feet, normal_feet
 
 
 _HULL_SLACK = 1e-9  # [m] a kept hull may miss a point by this much (collinear sole edges)
 
 
-def _is_hull(vertices: np.ndarray, points: np.ndarray) -> bool:
+def _is_hull(vertices: Sequence[Sequence[float]], points: Sequence[Sequence[float]]) -> bool:
     """Whether the CCW polygon ``vertices`` is still convex and holds every one of ``points``,
     both to within :data:`_HULL_SLACK` (nearly collinear corners, such as the front edges of
-    two aligned soles, would otherwise flip in and out of the hull on every tick)."""
-    following = _shifts(len(vertices))[0]
-    edges = vertices[following] - vertices
-    lengths = np.sqrt(np.sum(edges * edges, axis=1))
-    turn = edges[:, 0] * edges[following, 1] - edges[:, 1] * edges[following, 0]
-    gaps = points[None, :, :] - vertices[:, None, :]
-    side = edges[:, None, 0] * gaps[..., 1] - edges[:, None, 1] * gaps[..., 0]
-    slack = -_HULL_SLACK * lengths
-    return bool(np.all(turn > slack) and np.all(side >= slack[:, None]))
+    two aligned soles, would otherwise flip in and out of the hull on every tick); Python
+    floats, (x, y) rows."""
+    edges = [
+        (bx - ax, by - ay)
+        for (ax, ay), (bx, by) in zip(vertices, [*vertices[1:], vertices[0]], strict=True)
+    ]
+    for (vx, vy), (ex, ey), (fx, fy) in zip(vertices, edges, [*edges[1:], edges[0]], strict=True):
+        slack = -_HULL_SLACK * math.sqrt(ex * ex + ey * ey)
+        if not ex * fy - ey * fx > slack:  # the turn to the next edge
+            return False
+        for px, py in points:
+            if not ex * (py - vy) - ey * (px - vx) >= slack:  # the point's side of the edge
+                return False
+    return True
 
 
-def _hull_index(points: np.ndarray) -> np.ndarray | None:
+def _hull_index(points: np.ndarray) -> list[int] | None:
     """Indices of the CCW hull vertices of ``points`` (m, 2), or None for a degenerate hull."""
     try:
-        return np.asarray(ConvexHull(points).vertices)
+        return np.asarray(ConvexHull(points).vertices).tolist()  # type: ignore[no-any-return]
     except QhullError:
         return None
 
@@ -376,8 +382,8 @@ class GeometryCache:
         self.current: SupportGeometry | None = None
         self.rebuilds = 0  # full builds (hulls)
         self.refreshes = 0  # coordinate refreshes on the kept structure
-        self._sp_index: np.ndarray | None = None
-        self._inner_index: np.ndarray | None = None
+        self._sp_index: list[int] | None = None
+        self._inner_index: list[int] | None = None
         self._facet_index: np.ndarray | None = None
 
     def reset(self) -> None:
@@ -413,9 +419,9 @@ class GeometryCache:
         their new place: the support polygon and zone depend on the stance feet only."""
         current = self.current
         assert current is not None
-        inner, normals = inner_soles_and_normals(corners, self.cop_margin)
+        inner, normals = inner_soles_and_normals(corners.tolist(), self.cop_margin)
         soles_inner = tuple(
-            kept if stance else ConvexPolygon.with_normals(v, n)
+            kept if stance else ConvexPolygon.with_normals(np.array(v), n)
             for kept, stance, v, n in zip(current.soles_inner, on, inner, normals, strict=True)
         )
         kept_corners = np.where(on[:, None, None], current.corners_xy, corners)
@@ -446,28 +452,29 @@ class GeometryCache:
         return geometry
 
     def _refresh(self, corners: np.ndarray, stance: tuple[bool, ...]) -> SupportGeometry | None:
-        """The kept structure at the new corners, or None when it no longer holds."""
+        """The kept structure at the new corners, or None when it no longer holds (the points
+        as Python floats, one array per polygon)."""
         if self._sp_index is None or self._inner_index is None:
             return None
-        on = np.array(stance)
-        points = corners[on].reshape(-1, 2)
-        sp_vertices = points[self._sp_index]
-        inner, normals = inner_soles_and_normals(corners, self.cop_margin)
-        inner_points = inner[on].reshape(-1, 2)
-        inner_vertices = inner_points[self._inner_index]
+        corner_rows = corners.tolist()
+        inner, normals = inner_soles_and_normals(corner_rows, self.cop_margin)
+        points = [p for foot, on in zip(corner_rows, stance, strict=True) if on for p in foot]
+        inner_points = [p for foot, on in zip(inner, stance, strict=True) if on for p in foot]
+        sp_vertices = [points[i] for i in self._sp_index]
+        inner_vertices = [inner_points[i] for i in self._inner_index]
         if not (_is_hull(sp_vertices, points) and _is_hull(inner_vertices, inner_points)):
             return None
         soles_inner = tuple(
-            ConvexPolygon.with_normals(v, n) for v, n in zip(inner, normals, strict=True)
+            ConvexPolygon.with_normals(np.array(v), n) for v, n in zip(inner, normals, strict=True)
         )
-        sp = ConvexPolygon(sp_vertices)
+        sp = ConvexPolygon(np.array(sp_vertices))
         self.current = SupportGeometry(
             stance=stance,
             corners_xy=corners,
             sp=sp,
             sz=stability_zone(sp, self.sz_ratio),
             soles_inner=soles_inner,
-            sp_inner=ConvexPolygon(inner_vertices),
+            sp_inner=ConvexPolygon(np.array(inner_vertices)),
             facet_index=self._facet_index,
         )
         self.refreshes += 1

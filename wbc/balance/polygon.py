@@ -9,6 +9,7 @@ all three. Coordinates are world x, y [m].
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -114,14 +115,17 @@ class ConvexPolygon:
         return [(v[i], v[(i + 1) % len(v)]) for i in range(len(v))]
 
     @classmethod
-    def with_normals(cls, vertices: np.ndarray, normals: np.ndarray) -> ConvexPolygon:
+    def with_normals(
+        cls, vertices: np.ndarray, normals: np.ndarray | Sequence[Sequence[float]]
+    ) -> ConvexPolygon:
         """A proper CCW polygon whose inward unit edge normals (n, 2) are already known (edge i
         from vertex i to i + 1), e.g. a sole shrunk by a margin, whose edges keep their
         directions: :attr:`halfplanes` is then not recomputed."""
         polygon = cls(vertices)
+        rows = normals.tolist() if isinstance(normals, np.ndarray) else normals
         polygon.__dict__["_halfplane_rows"] = tuple(  # the cached_property's slot
             (nx, ny, nx * vx + ny * vy)
-            for (nx, ny), (vx, vy) in zip(normals.tolist(), vertices.tolist(), strict=True)
+            for (nx, ny), (vx, vy) in zip(rows, vertices.tolist(), strict=True)
         )
         return polygon
 

@@ -141,42 +141,60 @@ def minkowski_sum(a: ConvexPolygon, b: ConvexPolygon) -> ConvexPolygon:
     """Minkowski sum :math:`A \\oplus B` of two convex polygons (vertices counter-clockwise).
 
     The classic edge merge: start from the sum of both lowest-leftmost vertices and walk the
-    edges of both polygons in the order of their angles, O(n + m) (no hull is built).
+    edges of both polygons in the order of their angles, O(n + m) (no hull is built; the walk
+    on Python floats).
     """
-    va, vb = _from_lowest(a.vertices), _from_lowest(b.vertices)
-    if len(va) < 3 or len(vb) < 3:
-        return ConvexPolygon.hull((va[:, None, :] + vb[None, :, :]).reshape(-1, 2))
+    return _minkowski_sum_rows(a.vertices.tolist(), b.vertices.tolist())
+
+
+def _minkowski_sum_rows(a: list[list[float]], b: list[list[float]]) -> ConvexPolygon:
+    """:func:`minkowski_sum` of two CCW vertex lists (x, y)."""
+    va, vb = _from_lowest(a), _from_lowest(b)
     na, nb = len(va), len(vb)
-    ea, eb = np.roll(va, -1, axis=0) - va, np.roll(vb, -1, axis=0) - vb
-    out = [va[0] + vb[0]]
+    if na < 3 or nb < 3:
+        sums = np.asarray(va)[:, None, :] + np.asarray(vb)[None, :, :]
+        return ConvexPolygon.hull(sums.reshape(-1, 2))
+    ea, eb = _edges(va), _edges(vb)
+    x, y = va[0][0] + vb[0][0], va[0][1] + vb[0][1]
+    out = [(x, y)]
     i = j = 0
     while i < na or j < nb:
         if j >= nb:
-            step = ea[i]
+            sx, sy = ea[i]
             i += 1
         elif i >= na:
-            step = eb[j]
+            sx, sy = eb[j]
             j += 1
         else:
-            cross = ea[i][0] * eb[j][1] - ea[i][1] * eb[j][0]
+            (ax, ay), (bx, by) = ea[i], eb[j]
+            cross = ax * by - ay * bx
             if cross > 1e-15:
-                step = ea[i]
+                sx, sy = ax, ay
                 i += 1
             elif cross < -1e-15:
-                step = eb[j]
+                sx, sy = bx, by
                 j += 1
             else:
-                step = ea[i] + eb[j]
+                sx, sy = ax + bx, ay + by
                 i += 1
                 j += 1
-        out.append(out[-1] + step)
+        x, y = x + sx, y + sy
+        out.append((x, y))
     return ConvexPolygon(np.array(out[:-1]))
 
 
-def _from_lowest(vertices: np.ndarray) -> np.ndarray:
-    """Vertices rolled to start at the lowest (then leftmost) one."""
-    k = int(np.lexsort((vertices[:, 0], vertices[:, 1]))[0])
-    return np.roll(vertices, -k, axis=0)
+def _from_lowest(vertices: list[list[float]]) -> list[list[float]]:
+    """Vertices rolled to start at the lowest (then leftmost, then first) one."""
+    k = min(range(len(vertices)), key=lambda i: (vertices[i][1], vertices[i][0]))
+    return vertices[k:] + vertices[:k]
+
+
+def _edges(vertices: list[list[float]]) -> list[tuple[float, float]]:
+    """Edge vectors :math:`v_{i+1} - v_i` of a closed polygon."""
+    return [
+        (bx - ax, by - ay)
+        for (ax, ay), (bx, by) in zip(vertices, vertices[1:] + vertices[:1], strict=True)
+    ]
 
 
 def realisable_set(soles: Sequence[ConvexPolygon], alpha: np.ndarray) -> ConvexPolygon:
@@ -185,9 +203,11 @@ def realisable_set(soles: Sequence[ConvexPolygon], alpha: np.ndarray) -> ConvexP
     loaded = [(float(a), s) for a, s in zip(alpha, soles, strict=True) if a > 1e-12]
     if len(loaded) == 1:
         return loaded[0][1]
-    total = ConvexPolygon(loaded[0][0] * loaded[0][1].vertices)
+    a0, sole0 = loaded[0]
+    total = ConvexPolygon(a0 * sole0.vertices)
     for a, sole in loaded[1:]:
-        total = minkowski_sum(total, ConvexPolygon(a * sole.vertices))
+        scaled = [[a * x, a * y] for x, y in sole.vertices.tolist()]
+        total = _minkowski_sum_rows(total.vertices.tolist(), scaled)
     return total
 
 

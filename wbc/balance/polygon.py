@@ -99,11 +99,25 @@ class ConvexPolygon:
         """Area centroid (2,) [m]; the midpoint/point itself when degenerate."""
         if self.is_degenerate:
             return self.vertices.mean(axis=0)
-        x, y = self.vertices[:, 0], self.vertices[:, 1]
-        xn, yn = _next(x), _next(y)
-        cross = x * yn - xn * y
-        a6 = 3.0 * cross.sum()
-        return np.array([((x + xn) * cross).sum() / a6, ((y + yn) * cross).sum() / a6])
+        return np.array(self._centroid_xy())
+
+    def _centroid_xy(self) -> tuple[float, float]:
+        """Area centroid of a proper polygon as Python floats:
+
+        .. math:: c = \\frac{1}{6A} \\sum_i (v_i + v_{i+1})\\, (v_i \\times v_{i+1}), \\qquad
+                  6A = 3 \\sum_i v_i \\times v_{i+1}
+
+        (the terms on Python floats, the three sums by one NumPy reduction)."""
+        v = self.vertices.tolist()
+        crosses, x_terms, y_terms = [], [], []
+        for (x, y), (xn, yn) in zip(v, v[1:] + v[:1], strict=True):
+            cross = x * yn - xn * y
+            crosses.append(cross)
+            x_terms.append((x + xn) * cross)
+            y_terms.append((y + yn) * cross)
+        total, x_sum, y_sum = np.add.reduce(np.array([crosses, x_terms, y_terms]), axis=1).tolist()
+        a6 = 3.0 * total
+        return x_sum / a6, y_sum / a6
 
     def edges(self) -> list[tuple[np.ndarray, np.ndarray]]:
         """Boundary segments (a, b), counter-clockwise (one segment for a segment polygon)."""
@@ -288,8 +302,12 @@ class ConvexPolygon:
 
     def scaled(self, ratio: float) -> ConvexPolygon:
         """The polygon scaled by ``ratio`` about its centroid: :math:`v' = c + r (v - c)`."""
-        c = self.centroid
-        return ConvexPolygon(c + ratio * (self.vertices - c))
+        if self.is_degenerate:
+            c = self.centroid
+            return ConvexPolygon(c + ratio * (self.vertices - c))
+        cx, cy = self._centroid_xy()
+        scaled = [(cx + ratio * (x - cx), cy + ratio * (y - cy)) for x, y in self.vertices.tolist()]
+        return ConvexPolygon(np.array(scaled))
 
 
 def as_xy(p: np.ndarray) -> tuple[float, float]:

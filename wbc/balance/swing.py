@@ -48,15 +48,15 @@ class SwingTrajectory:
         s = self.phase(t)
         T = self.duration
         sigma, dsigma, ddsigma, bump, dbump, ddbump = _profile(s)
-        delta = self.end - self.start
-        pos = self.start + sigma * delta
-        vel = dsigma / T * delta
-        acc = ddsigma / T**2 * delta
-        pos = pos + np.array([0.0, 0.0, self.height * bump])
-        vel = vel + np.array([0.0, 0.0, self.height * dbump / T])
-        acc = acc + np.array([0.0, 0.0, self.height * ddbump / T**2])
+        (x0, y0, z0), (x1, y1, z1) = self.start.tolist(), self.end.tolist()
+        dx, dy, dz = x1 - x0, y1 - y0, z1 - z0  # start to end
+        h = self.height
+        pos = np.array((x0 + sigma * dx, y0 + sigma * dy, z0 + sigma * dz + h * bump))
         if s >= 1.0:
-            vel, acc = np.zeros(3), np.zeros(3)
+            return pos, np.zeros(3), np.zeros(3)
+        rate, rate2 = dsigma / T, ddsigma / T**2
+        vel = np.array((rate * dx, rate * dy, rate * dz + h * dbump / T))
+        acc = np.array((rate2 * dx, rate2 * dy, rate2 * dz + h * ddbump / T**2))
         return pos, vel, acc
 
 

@@ -213,14 +213,19 @@ class ConvexPolygon:
         return self.contains_xy(*as_xy(p), tolerance)
 
     def contains_xy(self, x: float, y: float, tolerance: float = 1e-9) -> bool:
-        """:meth:`contains` on Python floats: every :math:`N_i p - c_i \\ge 0`, else the
-        distance to the boundary within ``tolerance`` [m]."""
+        """:meth:`contains` on Python floats: every :math:`N_i p - c_i \\ge 0`; else False as
+        soon as one is below −``tolerance`` (the point is farther than that from the edge's line,
+        so from the polygon), else the distance to the boundary within ``tolerance`` [m]."""
         rows = self._halfplane_rows
         if rows is not None:
+            inside = True
             for nx, ny, c in rows:
-                if nx * x + ny * y - c < 0.0:
-                    break
-            else:
+                distance = nx * x + ny * y - c
+                if distance < 0.0:
+                    if distance < -tolerance:
+                        return False
+                    inside = False
+            if inside:
                 return True
         return self._signed_distance(x, y) >= -tolerance
 

@@ -418,8 +418,11 @@ class GeometryCache:
         if current is None or current.stance != stance:
             return self._build(corners, stance)
         gaps = corners - current.corners_xy
-        moved = np.abs(gaps, out=gaps).max(axis=(1, 2)).tolist()  # per foot [m]
+        np.abs(gaps, out=gaps)
         tolerance = self.tolerance
+        if gaps.max() <= tolerance:  # no foot moved (the common case)
+            return current
+        moved = gaps.max(axis=(1, 2)).tolist()  # per foot [m]
         stance_kept = released_kept = True  # no stance / released foot moved beyond tolerance
         for m, on in zip(moved, stance, strict=True):
             if not m <= tolerance:

@@ -67,6 +67,8 @@ def reachable_com_height(
 
 def _floats(values: np.ndarray | Sequence[float]) -> list[Any]:
     """An array as (nested) lists of Python floats; a list or tuple is taken as it is."""
+    if type(values) is np.ndarray and values.dtype == np.float64:
+        return values.tolist()  # type: ignore[no-any-return]
     if isinstance(values, list | tuple):
         return list(values)
     return np.asarray(values, float).tolist()  # type: ignore[no-any-return]

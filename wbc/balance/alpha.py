@@ -32,6 +32,7 @@ Index 0 is the left foot, 1 the right. :math:`X_0, X_1` are the foot-polygon cen
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -50,7 +51,11 @@ __all__ = [
 _BETA_CLIP = 1e-9
 
 
-def geometric_alpha(com_xy: np.ndarray, foot0: np.ndarray, foot1: np.ndarray) -> np.ndarray:
+def geometric_alpha(
+    com_xy: np.ndarray | Sequence[float],
+    foot0: np.ndarray | Sequence[float],
+    foot1: np.ndarray | Sequence[float],
+) -> np.ndarray:
     """Eq. (16): α from the distances of the COM projection to the feet, shape (2,).
 
     Eq. (16) sums to 1 only when the COM lies on the feet axis; the pair is normalised so that

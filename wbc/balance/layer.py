@@ -233,7 +233,7 @@ class BalanceLayer:
         if not double:
             alpha_law = np.array([1.0, 0.0]) if feet.stance[0] else np.array([0.0, 1.0])
         elif p.alpha_law == "geometric":
-            alpha_law = geometric_alpha((cx, cy), (f0x, f0y), (f1x, f1y))  # type: ignore[arg-type]
+            alpha_law = geometric_alpha((cx, cy), (f0x, f0y), (f1x, f1y))
         else:
             alpha_law = alpha_from_beta_gamma(b0, gam, p.lam, p.alpha_blend)
         realisable: RealisableCop | ConvexPolygon = sp_inner

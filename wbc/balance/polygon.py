@@ -315,7 +315,7 @@ class ConvexPolygon:
         return ConvexPolygon(np.array(scaled))
 
 
-def as_xy(p: np.ndarray) -> tuple[float, float]:
+def as_xy(p: np.ndarray | Sequence[float]) -> tuple[float, float]:
     """A point (2,) as two Python floats."""
     if type(p) is np.ndarray and p.dtype == np.float64:
         return p.tolist()  # type: ignore[no-any-return]  # two Python floats

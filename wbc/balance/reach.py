@@ -65,10 +65,8 @@ def reachable_com_height(
     return bound
 
 
-def _floats(values: np.ndarray | Sequence[float]) -> list[Any]:
-    """An array as (nested) lists of Python floats; a list or tuple is taken as it is."""
-    if type(values) is np.ndarray and values.dtype == np.float64:
-        return values.tolist()  # type: ignore[no-any-return]
-    if isinstance(values, list | tuple):
-        return list(values)
+def _floats(values: np.ndarray | Sequence[Any]) -> Sequence[Any]:
+    """An array as (nested) lists of Python floats; a tuple (of Python floats) as it is."""
+    if isinstance(values, tuple):
+        return values
     return np.asarray(values, float).tolist()  # type: ignore[no-any-return]

@@ -16,7 +16,7 @@ from functools import cached_property
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
-__all__ = ["ConvexPolygon", "as_xy", "project_onto_segment"]
+__all__ = ["ConvexPolygon", "as_xy", "project_onto_segment", "segment_point_xy"]
 
 _EPS = 1e-12
 

@@ -17,8 +17,9 @@ interval of α₀ at a given x off them.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
@@ -29,9 +30,11 @@ from wbc.balance.support import stability_zone, support_polygon
 
 __all__ = [
     "GeometryCache",
+    "RealisableCop",
     "SupportGeometry",
     "alpha_facets",
     "alpha_interval",
+    "alpha_interval_xy",
     "compute_support_geometry",
     "inner_soles",
     "minkowski_sum",
@@ -75,6 +78,13 @@ class SupportGeometry:
                 return facets
         return alpha_facets(*self.soles_inner)
 
+    @cached_property
+    def alpha_facet_rows(self) -> list[list[float]] | None:
+        """:attr:`alpha_facets` as rows ``[n_x, n_y, n_α, b]`` of Python floats (for
+        :func:`alpha_interval_xy`), or None."""
+        facets = self.alpha_facets
+        return None if facets is None else facets.tolist()
+
 
 def alpha_facets(sole0: ConvexPolygon, sole1: ConvexPolygon) -> np.ndarray | None:
     """Facets (m, 4) ``[n_x, n_y, n_α, b]`` of the hull of :math:`S_0 \\times \\{1\\}` and
@@ -92,22 +102,34 @@ def alpha_facets(sole0: ConvexPolygon, sole1: ConvexPolygon) -> np.ndarray | Non
 
 
 def alpha_interval(facets: np.ndarray | None, target: np.ndarray) -> tuple[float, float] | None:
-    """Interval of α₀ for which eq. (1) can put the global COP at ``target`` (2,) [m].
+    """Interval of α₀ for which eq. (1) can put the global COP at ``target`` (2,) [m]
+    (:func:`alpha_interval_xy` on the facets (m, 4)); None also without facets."""
+    if facets is None:
+        return None
+    return alpha_interval_xy(facets.tolist(), *as_xy(target))
+
+
+def alpha_interval_xy(
+    facet_rows: Sequence[Sequence[float]], x: float, y: float
+) -> tuple[float, float] | None:
+    """:func:`alpha_interval` at the COP (x, y) [m], facets as rows ``[n_x, n_y, n_α, b]`` of
+    Python floats (:attr:`SupportGeometry.alpha_facet_rows`; a dozen facets: cheaper than NumPy).
 
     Each facet gives :math:`n_\\alpha \\alpha_0 \\le -(b + n_x x + n_y y)`: an upper bound where
     :math:`n_\\alpha > 0`, a lower one where it is < 0, and a condition on x alone otherwise.
-    Returns None when no α₀ in [0, 1] reaches ``target`` (outside the support polygon).
+    Returns None when no α₀ in [0, 1] reaches (x, y) (outside the support polygon).
     """
-    if facets is None:
-        return None
-    x, y = as_xy(target)
     lo, hi = 0.0, 1.0
-    for n_x, n_y, n_alpha, b in facets.tolist():  # a dozen facets: Python floats are cheaper
+    for n_x, n_y, n_alpha, b in facet_rows:
         rhs = -(b + (n_x * x + n_y * y))
         if n_alpha > 1e-12:
-            hi = min(hi, rhs / n_alpha)
+            bound = rhs / n_alpha
+            if bound < hi:
+                hi = bound
         elif n_alpha < -1e-12:
-            lo = max(lo, rhs / n_alpha)
+            bound = rhs / n_alpha
+            if bound > lo:
+                lo = bound
         elif rhs < -1e-9:
             return None
     if lo > hi + 1e-9:
@@ -119,42 +141,60 @@ def minkowski_sum(a: ConvexPolygon, b: ConvexPolygon) -> ConvexPolygon:
     """Minkowski sum :math:`A \\oplus B` of two convex polygons (vertices counter-clockwise).
 
     The classic edge merge: start from the sum of both lowest-leftmost vertices and walk the
-    edges of both polygons in the order of their angles, O(n + m) (no hull is built).
+    edges of both polygons in the order of their angles, O(n + m) (no hull is built; the walk
+    on Python floats).
     """
-    va, vb = _from_lowest(a.vertices), _from_lowest(b.vertices)
-    if len(va) < 3 or len(vb) < 3:
-        return ConvexPolygon.hull((va[:, None, :] + vb[None, :, :]).reshape(-1, 2))
+    return _minkowski_sum_rows(a.vertices.tolist(), b.vertices.tolist())
+
+
+def _minkowski_sum_rows(a: list[list[float]], b: list[list[float]]) -> ConvexPolygon:
+    """:func:`minkowski_sum` of two CCW vertex lists (x, y)."""
+    va, vb = _from_lowest(a), _from_lowest(b)
     na, nb = len(va), len(vb)
-    ea, eb = np.roll(va, -1, axis=0) - va, np.roll(vb, -1, axis=0) - vb
-    out = [va[0] + vb[0]]
+    if na < 3 or nb < 3:
+        sums = np.asarray(va)[:, None, :] + np.asarray(vb)[None, :, :]
+        return ConvexPolygon.hull(sums.reshape(-1, 2))
+    ea, eb = _edges(va), _edges(vb)
+    x, y = va[0][0] + vb[0][0], va[0][1] + vb[0][1]
+    out = [(x, y)]
     i = j = 0
     while i < na or j < nb:
         if j >= nb:
-            step = ea[i]
+            sx, sy = ea[i]
             i += 1
         elif i >= na:
-            step = eb[j]
+            sx, sy = eb[j]
             j += 1
         else:
-            cross = ea[i][0] * eb[j][1] - ea[i][1] * eb[j][0]
+            (ax, ay), (bx, by) = ea[i], eb[j]
+            cross = ax * by - ay * bx
             if cross > 1e-15:
-                step = ea[i]
+                sx, sy = ax, ay
                 i += 1
             elif cross < -1e-15:
-                step = eb[j]
+                sx, sy = bx, by
                 j += 1
             else:
-                step = ea[i] + eb[j]
+                sx, sy = ax + bx, ay + by
                 i += 1
                 j += 1
-        out.append(out[-1] + step)
+        x, y = x + sx, y + sy
+        out.append((x, y))
     return ConvexPolygon(np.array(out[:-1]))
 
 
-def _from_lowest(vertices: np.ndarray) -> np.ndarray:
-    """Vertices rolled to start at the lowest (then leftmost) one."""
-    k = int(np.lexsort((vertices[:, 0], vertices[:, 1]))[0])
-    return np.roll(vertices, -k, axis=0)
+def _from_lowest(vertices: list[list[float]]) -> list[list[float]]:
+    """Vertices rolled to start at the lowest (then leftmost, then first) one."""
+    k = min(range(len(vertices)), key=lambda i: (vertices[i][1], vertices[i][0]))
+    return vertices[k:] + vertices[:k]
+
+
+def _edges(vertices: list[list[float]]) -> list[tuple[float, float]]:
+    """Edge vectors :math:`v_{i+1} - v_i` of a closed polygon."""
+    return [
+        (bx - ax, by - ay)
+        for (ax, ay), (bx, by) in zip(vertices, vertices[1:] + vertices[:1], strict=True)
+    ]
 
 
 def realisable_set(soles: Sequence[ConvexPolygon], alpha: np.ndarray) -> ConvexPolygon:
@@ -163,9 +203,11 @@ def realisable_set(soles: Sequence[ConvexPolygon], alpha: np.ndarray) -> ConvexP
     loaded = [(float(a), s) for a, s in zip(alpha, soles, strict=True) if a > 1e-12]
     if len(loaded) == 1:
         return loaded[0][1]
-    total = ConvexPolygon(loaded[0][0] * loaded[0][1].vertices)
+    a0, sole0 = loaded[0]
+    total = ConvexPolygon(a0 * sole0.vertices)
     for a, sole in loaded[1:]:
-        total = minkowski_sum(total, ConvexPolygon(a * sole.vertices))
+        scaled = [[a * x, a * y] for x, y in sole.vertices.tolist()]
+        total = _minkowski_sum_rows(total.vertices.tolist(), scaled)
     return total
 
 
@@ -175,11 +217,8 @@ def realisable_cop(
     target: np.ndarray,
     facets: np.ndarray | None = None,
 ) -> np.ndarray:
-    """The point (2,) [m] nearest ``target`` that eq. (1) can realise with the loads ``alpha``.
-
-    With foot loads :math:`\\alpha_i` and foot COPs :math:`p_i \\in S_i`, eq. (1) reaches the
-    Minkowski sum :math:`R(\\alpha) = \\alpha_0 S_0 \\oplus \\alpha_1 S_1`
-    (:func:`realisable_set`); the result is the Euclidean projection of ``target`` onto it.
+    """The point (2,) [m] nearest ``target`` that eq. (1) can realise with the loads ``alpha``
+    (:meth:`RealisableCop.project`).
 
     Args:
         soles: the feet's (inner) sole polygons.
@@ -188,12 +227,63 @@ def realisable_cop(
         facets: the double-support (COP, α₀) facets (:func:`alpha_facets`), if known: a target
             whose interval holds α₀ is returned as is, without building the sum.
     """
-    target = np.asarray(target, float)
-    if facets is not None and len(alpha) == 2:
-        interval = alpha_interval(facets, target)
-        if interval is not None and interval[0] - 1e-12 <= alpha[0] <= interval[1] + 1e-12:
-            return target.copy()
-    return realisable_set(soles, alpha).project(target)
+    rows = facets.tolist() if facets is not None else None
+    return RealisableCop(soles, np.asarray(alpha, float).tolist(), rows).project(target)
+
+
+class RealisableCop:
+    """The global COPs eq. (1) can realise with the loads α, with the polygon queries
+    (``contains``, ``project`` and their ``*_xy`` forms on Python floats).
+
+    With foot loads :math:`\\alpha_i` and foot COPs :math:`p_i \\in S_i`, eq. (1) reaches the
+    Minkowski sum :math:`R(\\alpha) = \\alpha_0 S_0 \\oplus \\alpha_1 S_1`
+    (:func:`realisable_set`). With the double-support facets (:func:`alpha_facets`, as rows) a
+    point is first tested against them (its interval of α₀ holds α₀: it is in the set); the
+    sum is built only when a point fails that test, and then once.
+
+    Args:
+        soles: the feet's (inner) sole polygons.
+        alpha: loads (n,), summing to 1, as Python floats.
+        facet_rows: :attr:`SupportGeometry.alpha_facet_rows` in double support, else None.
+    """
+
+    def __init__(
+        self,
+        soles: Sequence[ConvexPolygon],
+        alpha: Sequence[float],
+        facet_rows: Sequence[Sequence[float]] | None,
+    ) -> None:
+        self.soles, self.alpha = soles, alpha
+        self.facet_rows = facet_rows if len(alpha) == 2 else None
+        self._polygon: ConvexPolygon | None = None
+
+    def polygon(self) -> ConvexPolygon:
+        """:math:`R(\\alpha)` as a polygon (built on first use)."""
+        if self._polygon is None:
+            self._polygon = realisable_set(self.soles, np.asarray(self.alpha))
+        return self._polygon
+
+    def contains_xy(self, x: float, y: float) -> bool:
+        """Whether eq. (1) realises the COP (x, y) [m] with these loads."""
+        if self.facet_rows is not None:
+            interval = alpha_interval_xy(self.facet_rows, x, y)
+            a0 = self.alpha[0]
+            return interval is not None and interval[0] - 1e-12 <= a0 <= interval[1] + 1e-12
+        return self.polygon().contains_xy(x, y)
+
+    def project_xy(self, x: float, y: float) -> tuple[float, float]:
+        """The realisable point nearest (x, y) [m]: itself when it passes the facet test."""
+        if self.facet_rows is not None and self.contains_xy(x, y):
+            return x, y
+        return self.polygon().project_xy(x, y)
+
+    def contains(self, point: np.ndarray) -> bool:
+        """:meth:`contains_xy` of a point (2,)."""
+        return self.contains_xy(*as_xy(point))
+
+    def project(self, point: np.ndarray) -> np.ndarray:
+        """:meth:`project_xy` of a point (2,), as an array (2,)."""
+        return np.array(self.project_xy(*as_xy(point)))
 
 
 def compute_support_geometry(
@@ -222,13 +312,17 @@ def compute_support_geometry(
 
 
 def inner_soles(corners_xy: np.ndarray, margin: float) -> np.ndarray:
-    """Each convex sole polygon shrunk by ``margin`` (see :func:`inner_soles_and_normals`)."""
-    return inner_soles_and_normals(corners_xy, margin)[0]
+    """Each convex sole polygon shrunk by ``margin`` (n_feet, k, 2) (see
+    :func:`inner_soles_and_normals`)."""
+    return np.array(inner_soles_and_normals(np.asarray(corners_xy, float).tolist(), margin)[0])
 
 
-def inner_soles_and_normals(corners_xy: np.ndarray, margin: float) -> tuple[np.ndarray, np.ndarray]:
+def inner_soles_and_normals(
+    corners_xy: list[list[list[float]]], margin: float
+) -> tuple[list[list[tuple[float, float]]], list[list[tuple[float, float]]]]:
     """Each convex sole polygon (n_feet, k, 2), CCW, shrunk by ``margin`` [m] on every side, and
-    its inward unit edge normals (n_feet, k, 2) (the inner edges keep the outer directions).
+    its inward unit edge normals (n_feet, k, 2) (the inner edges keep the outer directions), as
+    nested lists of Python floats (a dozen points: cheaper than NumPy).
 
     Vertex i of the inner polygon is where the offset lines of its two edges meet:
 
@@ -236,48 +330,49 @@ def inner_soles_and_normals(corners_xy: np.ndarray, margin: float) -> tuple[np.n
 
     (inward unit normals :math:`n`), exact while no edge vanishes (margin below half the sole).
     """
-    following, preceding = _shifts(corners_xy.shape[-2])
-    edges = corners_xy[..., following, :] - corners_xy
-    normals = edges[..., ::-1] * _ROT90  # (-e_y, e_x): the inward normal of a CCW edge
-    normals /= np.sqrt(np.sum(normals * normals, axis=-1, keepdims=True))
-    previous = normals[..., preceding, :]
-    scale = margin / (1.0 + np.sum(previous * normals, axis=-1, keepdims=True))
-    return corners_xy + scale * (previous + normals), normals
-
-
-_ROT90 = np.array([-1.0, 1.0])
-_SHIFT_CACHE: dict[int, tuple[np.ndarray, np.ndarray]] = {}
-
-
-def _shifts(k: int) -> tuple[np.ndarray, np.ndarray]:
-    """Index arrays of the next and the previous vertex of a k-gon."""
-    if k not in _SHIFT_CACHE:
-        index = np.arange(k)
-        _SHIFT_CACHE[k] = ((index + 1) % k, (index - 1) % k)
-    return _SHIFT_CACHE[k]
+    inner_feet, normal_feet = [], []
+    for corners in corners_xy:
+        normals = []
+        for (ax, ay), (bx, by) in zip(corners, corners[1:] + corners[:1], strict=True):
+            ex, ey = bx - ax, by - ay
+            length = math.sqrt(ey * ey + ex * ex)
+            normals.append((-ey / length, ex / length))  # the inward normal of a CCW edge
+        inner = []
+        previous = normals[-1:] + normals[:-1]
+        for (cx, cy), (px, py), (nx, ny) in zip(corners, previous, normals, strict=True):
+            scale = margin / (1.0 + (px * nx + py * ny))
+            inner.append((cx + scale * (px + nx), cy + scale * (py + ny)))
+        inner_feet.append(inner)
+        normal_feet.append(normals)
+    return inner_feet, normal_feet
 
 
 _HULL_SLACK = 1e-9  # [m] a kept hull may miss a point by this much (collinear sole edges)
 
 
-def _is_hull(vertices: np.ndarray, points: np.ndarray) -> bool:
+def _is_hull(vertices: Sequence[Sequence[float]], points: Sequence[Sequence[float]]) -> bool:
     """Whether the CCW polygon ``vertices`` is still convex and holds every one of ``points``,
     both to within :data:`_HULL_SLACK` (nearly collinear corners, such as the front edges of
-    two aligned soles, would otherwise flip in and out of the hull on every tick)."""
-    following = _shifts(len(vertices))[0]
-    edges = vertices[following] - vertices
-    lengths = np.sqrt(np.sum(edges * edges, axis=1))
-    turn = edges[:, 0] * edges[following, 1] - edges[:, 1] * edges[following, 0]
-    gaps = points[None, :, :] - vertices[:, None, :]
-    side = edges[:, None, 0] * gaps[..., 1] - edges[:, None, 1] * gaps[..., 0]
-    slack = -_HULL_SLACK * lengths
-    return bool(np.all(turn > slack) and np.all(side >= slack[:, None]))
+    two aligned soles, would otherwise flip in and out of the hull on every tick); Python
+    floats, (x, y) rows."""
+    edges = [
+        (bx - ax, by - ay)
+        for (ax, ay), (bx, by) in zip(vertices, [*vertices[1:], vertices[0]], strict=True)
+    ]
+    for (vx, vy), (ex, ey), (fx, fy) in zip(vertices, edges, [*edges[1:], edges[0]], strict=True):
+        slack = -_HULL_SLACK * math.sqrt(ex * ex + ey * ey)
+        if not ex * fy - ey * fx > slack:  # the turn to the next edge
+            return False
+        for px, py in points:
+            if not ex * (py - vy) - ey * (px - vx) >= slack:  # the point's side of the edge
+                return False
+    return True
 
 
-def _hull_index(points: np.ndarray) -> np.ndarray | None:
+def _hull_index(points: np.ndarray) -> list[int] | None:
     """Indices of the CCW hull vertices of ``points`` (m, 2), or None for a degenerate hull."""
     try:
-        return np.asarray(ConvexHull(points).vertices)
+        return np.asarray(ConvexHull(points).vertices).tolist()  # type: ignore[no-any-return]
     except QhullError:
         return None
 
@@ -307,8 +402,8 @@ class GeometryCache:
         self.current: SupportGeometry | None = None
         self.rebuilds = 0  # full builds (hulls)
         self.refreshes = 0  # coordinate refreshes on the kept structure
-        self._sp_index: np.ndarray | None = None
-        self._inner_index: np.ndarray | None = None
+        self._sp_index: list[int] | None = None
+        self._inner_index: list[int] | None = None
         self._facet_index: np.ndarray | None = None
 
     def reset(self) -> None:
@@ -317,17 +412,28 @@ class GeometryCache:
 
     def get(self, corners_xy: Sequence[np.ndarray], stance: Sequence[bool]) -> SupportGeometry:
         """The geometry for these feet (see the class docstring)."""
-        stance = tuple(bool(s) for s in stance)
+        stance = tuple(map(bool, stance))
         corners = np.asarray(corners_xy, float)
         current = self.current
         if current is None or current.stance != stance:
             return self._build(corners, stance)
-        on = np.array(stance)
-        moved = np.abs(corners - current.corners_xy).max(axis=(1, 2))  # per foot [m]
-        if float(moved[on].max()) <= self.tolerance:
-            if bool(np.all(on)) or float(moved[~on].max()) <= self.tolerance:
+        gaps = corners - current.corners_xy
+        np.abs(gaps, out=gaps)
+        tolerance = self.tolerance
+        if gaps.max() <= tolerance:  # no foot moved (the common case)
+            return current
+        moved = gaps.max(axis=(1, 2)).tolist()  # per foot [m]
+        stance_kept = released_kept = True  # no stance / released foot moved beyond tolerance
+        for m, on in zip(moved, stance, strict=True):
+            if not m <= tolerance:
+                if on:
+                    stance_kept = False
+                else:
+                    released_kept = False
+        if stance_kept:
+            if released_kept:
                 return current
-            return self._move_released(corners, on)
+            return self._move_released(corners, np.array(stance))
         refreshed = self._refresh(corners, stance)
         return refreshed if refreshed is not None else self._build(corners, stance)
 
@@ -336,13 +442,21 @@ class GeometryCache:
         their new place: the support polygon and zone depend on the stance feet only."""
         current = self.current
         assert current is not None
-        inner, normals = inner_soles_and_normals(corners, self.cop_margin)
+        inner, normals = inner_soles_and_normals(corners.tolist(), self.cop_margin)
         soles_inner = tuple(
-            kept if stance else ConvexPolygon.with_normals(v, n)
+            kept if stance else ConvexPolygon.with_normals(np.array(v), n)
             for kept, stance, v, n in zip(current.soles_inner, on, inner, normals, strict=True)
         )
         kept_corners = np.where(on[:, None, None], current.corners_xy, corners)
-        self.current = replace(current, corners_xy=kept_corners, soles_inner=soles_inner)
+        self.current = SupportGeometry(
+            current.stance,
+            kept_corners,
+            current.sp,
+            current.sz,
+            soles_inner,
+            current.sp_inner,
+            current.facet_index,
+        )
         return self.current
 
     def _build(self, corners: np.ndarray, stance: tuple[bool, ...]) -> SupportGeometry:
@@ -361,28 +475,29 @@ class GeometryCache:
         return geometry
 
     def _refresh(self, corners: np.ndarray, stance: tuple[bool, ...]) -> SupportGeometry | None:
-        """The kept structure at the new corners, or None when it no longer holds."""
+        """The kept structure at the new corners, or None when it no longer holds (the points
+        as Python floats, one array per polygon)."""
         if self._sp_index is None or self._inner_index is None:
             return None
-        on = np.array(stance)
-        points = corners[on].reshape(-1, 2)
-        sp_vertices = points[self._sp_index]
-        inner, normals = inner_soles_and_normals(corners, self.cop_margin)
-        inner_points = inner[on].reshape(-1, 2)
-        inner_vertices = inner_points[self._inner_index]
+        corner_rows = corners.tolist()
+        inner, normals = inner_soles_and_normals(corner_rows, self.cop_margin)
+        points = [p for foot, on in zip(corner_rows, stance, strict=True) if on for p in foot]
+        inner_points = [p for foot, on in zip(inner, stance, strict=True) if on for p in foot]
+        sp_vertices = [points[i] for i in self._sp_index]
+        inner_vertices = [inner_points[i] for i in self._inner_index]
         if not (_is_hull(sp_vertices, points) and _is_hull(inner_vertices, inner_points)):
             return None
         soles_inner = tuple(
-            ConvexPolygon.with_normals(v, n) for v, n in zip(inner, normals, strict=True)
+            ConvexPolygon.with_normals(np.array(v), n) for v, n in zip(inner, normals, strict=True)
         )
-        sp = ConvexPolygon(sp_vertices)
+        sp = ConvexPolygon(np.array(sp_vertices))
         self.current = SupportGeometry(
             stance=stance,
             corners_xy=corners,
             sp=sp,
             sz=stability_zone(sp, self.sz_ratio),
             soles_inner=soles_inner,
-            sp_inner=ConvexPolygon(inner_vertices),
+            sp_inner=ConvexPolygon(np.array(inner_vertices)),
             facet_index=self._facet_index,
         )
         self.refreshes += 1

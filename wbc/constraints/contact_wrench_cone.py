@@ -195,6 +195,8 @@ class ContactWrenchCone:
         self.set_normal_force_bounds(f_min, f_max)
         self._rotation = np.zeros((6, 6))
         self.set_sole_rotation(np.eye(3))
+        # diag(R_z^T, R_z^T) of update's ground frame: only the yaw entries change
+        self._rotation_z = np.eye(6)
 
     @property
     def name(self) -> str:
@@ -214,9 +216,9 @@ class ContactWrenchCone:
     def set_normal_force_bounds(self, f_min: float, f_max: float = np.inf) -> None:
         """Normal force bounds [N]: :math:`0 \\le f_{min} \\le f_{max}` (f_max may be inf)."""
         f_min, f_max = float(f_min), float(f_max)
-        if not (np.isfinite(f_min) and f_min >= 0.0):
+        if not (math.isfinite(f_min) and f_min >= 0.0):
             raise WbcError(f"{self.name}: f_min must be finite and >= 0 [N], got {f_min}")
-        if np.isnan(f_max) or f_max < f_min:
+        if math.isnan(f_max) or f_max < f_min:
             raise WbcError(f"{self.name}: f_max must be >= f_min = {f_min} [N], got {f_max}")
         self.f_min, self.f_max = f_min, f_max
         self._l_active[0] = f_min
@@ -257,12 +259,20 @@ class ContactWrenchCone:
     def update(self, model: RobotModel) -> Inequality:
         """Rotate the rows into the ground frame under the sole (:func:`ground_frame_of_sole`);
         returns :attr:`inequality`."""
-        if self.foot >= len(model.sole_placements_world):
+        rotations = model.sole_rotations
+        if self.foot >= len(rotations):
             raise WbcError(
-                f"{self.name}: foot {self.foot} out of range; the model has "
-                f"{len(model.sole_placements_world)} soles"
+                f"{self.name}: foot {self.foot} out of range; the model has {len(rotations)} soles"
             )
-        return self.set_sole_rotation(ground_frame_of_sole(model, self.foot))
+        R = rotations[self.foot]  # sole to world; its yaw as in ground_frame_of_sole
+        yaw = math.atan2(R[1, 0], R[0, 0])
+        c, s = math.cos(yaw), math.sin(yaw)
+        rotation = self._rotation_z  # R_z^T = [[c, s, 0], [-s, c, 0], [0, 0, 1]], twice
+        rotation[0, 0] = rotation[1, 1] = rotation[3, 3] = rotation[4, 4] = c
+        rotation[0, 1] = rotation[3, 4] = s
+        rotation[1, 0] = rotation[4, 3] = -s
+        np.matmul(self.rows_sole, rotation, out=self.inequality.C[:, self._block])
+        return self.inequality
 
 
 def stance_min_force(cone: ConeParams, weight: float, contacts: ContactPlan) -> float:

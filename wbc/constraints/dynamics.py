@@ -52,7 +52,15 @@ class DynamicsConstraint:
         self._wrench = [layout.wrench(i) for i in range(self.n_feet)]
         self.equality = Equality.zeros(name, self.nv, layout.size)
         self.in_contact = np.ones(self.n_feet, dtype=bool)
+        self._all_in_contact = True
         self._selection_in: np.ndarray | None = None  # the A holding -S^T
+        self._model: RobotModel | None = None  # the model whose sizes were checked
+        start = self._wrench[0].start if self._wrench else 0
+        contiguous = all(w.start == start + 6 * i for i, w in enumerate(self._wrench))
+        self._wrench_span = (
+            slice(start, self._wrench[-1].stop) if self._wrench and contiguous else None
+        )
+        self._wrench_columns: np.ndarray | None = None  # A's wrench columns (nv, n_feet, 6)
         self._actuated: slice | np.ndarray = np.zeros(0, dtype=int)
 
     def set_contacts(self, in_contact: Sequence[bool]) -> None:
@@ -63,9 +71,39 @@ class DynamicsConstraint:
                 f"{self.equality.name}: expected {self.n_feet} contact flags, got {flags.shape}"
             )
         self.in_contact[:] = flags
+        self._all_in_contact = bool(flags.all())
 
     def update(self, model: RobotModel) -> Equality:
         """Fill A and b from the updated model; returns :attr:`equality` (same arrays)."""
+        if model is not self._model:  # sizes checked once per model
+            self._check_model(model)
+            self._model = model
+        A, b = self.equality.A, self.equality.b
+        if self._selection_in is not A:  # once per A array (an assembler adopts the record's)
+            A[:, self._tau] = 0.0
+            A[model.actuated_v, np.arange(self._tau.start, self._tau.stop)] = -1.0  # -S^T
+            self._selection_in = A
+            self._actuated = index_run(model.actuated_v)
+            # every wrench block at once, (nv, n_feet, 6), when they are contiguous
+            span = self._wrench_span
+            self._wrench_columns = None if span is None else A[:, span].reshape(self.nv, -1, 6)
+        A[:, self._dv] = model.M
+        J_soles = model.J_soles
+        columns = self._wrench_columns
+        if columns is not None and self._all_in_contact:
+            np.negative(J_soles[: self.n_feet].transpose(2, 0, 1), out=columns)
+        else:
+            for i, block in enumerate(self._wrench):
+                if self.in_contact[i]:
+                    np.negative(J_soles[i].T, out=A[:, block])
+                else:
+                    A[:, block] = 0.0
+        np.negative(model.h, out=b)
+        act = self._actuated
+        b[act] -= model.joint_damping * model.v[act]
+        return self.equality
+
+    def _check_model(self, model: RobotModel) -> None:
         if model.nv != self.nv or len(model.actuated_v) != self.nj:
             raise WbcError(
                 f"{self.equality.name}: layout has dv {self.nv}, tau {self.nj}; the model has "
@@ -76,20 +114,3 @@ class DynamicsConstraint:
                 f"{self.equality.name}: layout has {self.n_feet} wrench blocks, "
                 f"the model {len(model.sole_frame_ids)} soles"
             )
-        A, b = self.equality.A, self.equality.b
-        if self._selection_in is not A:  # once per A array (an assembler adopts the record's)
-            A[:, self._tau] = 0.0
-            A[model.actuated_v, np.arange(self._tau.start, self._tau.stop)] = -1.0  # -S^T
-            self._selection_in = A
-            self._actuated = index_run(model.actuated_v)
-        A[:, self._dv] = model.M
-        J_soles = model.J_soles
-        for i, block in enumerate(self._wrench):
-            if self.in_contact[i]:
-                np.negative(J_soles[i].T, out=A[:, block])
-            else:
-                A[:, block] = 0.0
-        np.negative(model.h, out=b)
-        act = self._actuated
-        b[act] -= model.joint_damping * model.v[act]
-        return self.equality

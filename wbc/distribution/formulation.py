@@ -509,14 +509,15 @@ class InverseDynamicsFormulation:
             WbcError: wrong number of flags, a stance sole that is no contact, or a swing target
                 for a contact without a swing task.
         """
-        flags = tuple(bool(s) for s in stance)
+        flags = tuple(map(bool, stance))
         if len(flags) != len(self.sole_frames):
             raise WbcError(
                 f"set_stance: {len(flags)} flags for {len(self.sole_frames)} soles "
                 f"({', '.join(self.sole_frames)})"
             )
+        contact_of_foot = self._contact_of_foot
         for foot, on in enumerate(flags):
-            contact = self._contact_of_foot.get(foot)
+            contact = contact_of_foot.get(foot)
             target = swing if not on and swing is not None and swing.foot == foot else None
             if contact is None:
                 if on or target is not None:
@@ -526,18 +527,22 @@ class InverseDynamicsFormulation:
                         f"contacts: {frames}"
                     )
                 continue
-            if target is not None and contact.swing is None:
+            tracking = target is not None
+            if tracking and contact.swing is None:
                 raise WbcError(f"set_stance: contact {contact.frame!r} has no swing task")
             f_min = contact.cone_params.f_min if min_normal_force is None else min_normal_force
-            state = (on, float(f_min), target is not None)
-            if contact.applied != state:  # a phase change: cone bounds and task switches
-                cone = contact.cone
-                cone.set_active(on)
-                cone.set_normal_force_bounds(f_min)
+            applied = contact.applied
+            if applied is None or applied[0] != on or applied[2] != tracking:
+                # a phase change: cone on or relaxed, task switches
+                contact.cone.set_active(on)
                 contact.task.set_active(on)
                 if contact.swing is not None:
-                    contact.swing.set_active(target is not None)
-                contact.applied = state
+                    contact.swing.set_active(tracking)
+                applied = None
+            f_min = float(f_min)
+            if applied is None or applied[1] != f_min:  # the cone's bounds (f_max: none)
+                contact.cone.set_normal_force_bounds(f_min)
+                contact.applied = (on, f_min, tracking)
             if not on:
                 contact.anchored = False
             contact.in_stance = on
@@ -545,7 +550,9 @@ class InverseDynamicsFormulation:
                 contact.swing.set_reference(
                     target.position, target.velocity, target.acceleration, target.yaw
                 )
-        self._set_dynamics_contacts()
+        # the contacts in the dynamics are the stance flags (a non-contact's is False, above)
+        if flags != self._dynamics_flags:
+            self._set_dynamics_contacts()
 
     def _set_dynamics_contacts(self) -> None:
         on = [False] * len(self.sole_frames)
@@ -557,24 +564,14 @@ class InverseDynamicsFormulation:
             self._released = [self.layout.wrench(i) for i, s in enumerate(on) if not s]
             self._dynamics_flags = flags
 
-    def compute(self, model: RobotModel) -> InverseDynamicsResult:
-        """Fill every record from the updated model, assemble, solve.
-
-        Args:
-            model: the robot model after :meth:`RobotModel.update` at this tick's state.
-
-        Returns:
-            τ, v̇, the wrenches and the solver's record.
+    def update_records(self, model: RobotModel) -> QpAssembler:
+        """Fill every task and constraint record from the updated model (the ``tasks`` stage of
+        :meth:`compute`, before the assembly); returns the assembler whose rows they are.
 
         Raises:
-            WbcError: a released wrench that no task holds (add a
-                :class:`~wbc.tasks.regularization.WrenchRegularization`).
+            WbcError: a released contact's wrench that no task holds.
             ReferenceNotSet: an active task (weight > 0) without a reference.
-            InfeasibleProblem: no solution found (the solver's status in the message; the
-                record is :attr:`last_solution`); the warm start is then dropped.
-            SolverError: the solver failed otherwise.
         """
-        t0 = time.perf_counter()
         assembler = self.assembler
         if self._released and not self._holds_released:
             raise WbcError(
@@ -606,6 +603,27 @@ class InverseDynamicsFormulation:
         for block in self._released:
             for task in self._wrench_tasks:
                 task.objective.A[:, block] = 0.0
+        return assembler
+
+    def compute(self, model: RobotModel) -> InverseDynamicsResult:
+        """Fill every record from the updated model, assemble, solve.
+
+        Args:
+            model: the robot model after :meth:`RobotModel.update` at this tick's state.
+
+        Returns:
+            τ, v̇, the wrenches and the solver's record.
+
+        Raises:
+            WbcError: a released wrench that no task holds (add a
+                :class:`~wbc.tasks.regularization.WrenchRegularization`).
+            ReferenceNotSet: an active task (weight > 0) without a reference.
+            InfeasibleProblem: no solution found (the solver's status in the message; the
+                record is :attr:`last_solution`); the warm start is then dropped.
+            SolverError: the solver failed otherwise.
+        """
+        t0 = time.perf_counter()
+        assembler = self.update_records(model)
         t1 = time.perf_counter()
         if self.priority == "strict":
             hierarchy = self._hierarchy

@@ -107,7 +107,8 @@ class WbcQp:
         n_feet = len(formulation.sole_frames)
         self._gravity = np.zeros(3)
         self._com_acceleration = np.zeros(3)
-        self._wrench_reference = np.zeros((n_feet, 6))
+        self._wrench_reference = np.zeros((n_feet, 6))  # (α_i F_act, 0) per foot
+        self._reference_forces = self._wrench_reference[:, :3]  # (n_feet, 3) view
 
     @property
     def max_iter(self) -> int | None:
@@ -148,6 +149,28 @@ class WbcQp:
         """The last tick's solver record."""
         return self.formulation.last_solution
 
+    def set_references(
+        self, model: RobotModel, balance: BalanceOutput, contacts: ContactPlan
+    ) -> np.ndarray:
+        """The stance, the COM, COP and wrench references of this tick (see :meth:`compute`);
+        returns the α of the feet (n_feet,) [-], 0 for a swing foot."""
+        g = balance.omega0**2 * float(balance.com[2])  # the layer's g: ω0² = g / z
+        weight = model.mass * balance.omega0**2 * float(balance.com[2])  # m g, as update_cones
+        f_min = stance_min_force(self.cone, weight, contacts)
+        formulation = self.formulation
+        formulation.set_stance(contacts.stance, swing=contacts.swing, min_normal_force=f_min)
+        gravity, acceleration = self._gravity, self._com_acceleration
+        gravity[2] = -g
+        w_act = balance.w_act
+        np.divide(w_act[:3], model.mass, out=acceleration)
+        acceleration += gravity
+        self.com.set_reference(acceleration=acceleration)
+        self.cop.set_reference(balance.cop_d)
+        alpha = np.where(contacts.stance, balance.alpha, 0.0)
+        np.multiply(alpha[:, None], w_act[:3], out=self._reference_forces)  # α_i F_act
+        self.wrench_regularization.set_reference(self._wrench_reference)
+        return alpha
+
     def compute(
         self, model: RobotModel, balance: BalanceOutput, contacts: ContactPlan
     ) -> StrategyResult:
@@ -165,24 +188,9 @@ class WbcQp:
                 message); SolverError: the solver failed otherwise.
         """
         t0 = time.perf_counter()
-        g = balance.omega0**2 * float(balance.com[2])  # the layer's g: ω0² = g / z
-        weight = model.mass * balance.omega0**2 * float(balance.com[2])  # m g, as update_cones
-        f_min = stance_min_force(self.cone, weight, contacts)
-        formulation = self.formulation
-        formulation.set_stance(contacts.stance, swing=contacts.swing, min_normal_force=f_min)
-        gravity, acceleration = self._gravity, self._com_acceleration
-        gravity[2] = -g
-        w_act = balance.w_act
-        np.divide(w_act[:3], model.mass, out=acceleration)
-        acceleration += gravity
-        self.com.set_reference(acceleration=acceleration)
-        self.cop.set_reference(balance.cop_d)
-        alpha = np.where(contacts.stance, balance.alpha, 0.0)
-        reference = self._wrench_reference
-        np.multiply(alpha[:, None], w_act[None, :3], out=reference[:, :3])
-        self.wrench_regularization.set_reference(reference)
+        alpha = self.set_references(model, balance, contacts)
         glue = time.perf_counter() - t0
-        result = formulation.compute(model)
+        result = self.formulation.compute(model)
         wrenches = result.wrench_feet_world
         applied = vertical_shares(wrenches, alpha)
         timings = dict(result.timings)

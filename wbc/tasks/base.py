@@ -90,6 +90,17 @@ def vector_parameter(
             return np.full(size, scalar)
         out.fill(scalar)
         return out
+    if type(value) is np.ndarray and value.shape == (size,) and value.dtype == np.float64:
+        # the per-tick path of an array: Σx (Python floats) is finite only if every entry is
+        # (a finite sum that overflows falls back to isfinite)
+        if not math.isfinite(sum(value.tolist())) and not np.all(np.isfinite(value)):
+            raise WbcError(f"{name}: values must be finite, got {value}")
+        if nonnegative and np.any(value < 0.0):
+            raise WbcError(f"{name}: values must be >= 0, got {value}")
+        if out is None:
+            return value.copy()
+        out[...] = value
+        return out
     array = np.asarray(value, dtype=float)
     if array.ndim == 0:
         array = np.full(size, float(array))
@@ -155,6 +166,7 @@ class Task(ABC):
         self.objective = Objective.zeros(name, rows, layout.size, 0.0, 0)
         self._active = True
         self._has_reference = False
+        self._model: RobotModel | None = None  # the model last checked by _check_model
         # The A array whose constant entries (a task's fixed pattern) are written; None: to do.
         self._constants_in: np.ndarray | None = None
         self.set_priority(priority)
@@ -247,8 +259,15 @@ class Task(ABC):
                     f"task {self.name!r} ({type(self).__name__}): update() before its reference "
                     f"was set; call set_reference(...) first"
                 )
+            if model is not self._model:  # sizes checked once per model
+                self._check_model(model)
+                self._model = model
             self._fill(model)
         return self.objective
+
+    def _check_model(self, model: RobotModel) -> None:  # noqa: B027 - an optional hook
+        """Raise WbcError if ``model`` does not fit the task (its sizes; called at the first
+        :meth:`update` with that model, before :meth:`_fill`; none here)."""
 
     @abstractmethod
     def _fill(self, model: RobotModel) -> None:
@@ -293,12 +312,14 @@ class AccelerationTask(Task):
         self.desired = np.zeros(rows)  # (m,)
         self.row_scale = 1.0
 
-    def _fill(self, model: RobotModel) -> None:
+    def _check_model(self, model: RobotModel) -> None:
         if model.nv != self._nv:
             raise WbcError(
                 f"task {self.name!r}: layout block 'dv' has {self._nv} entries, "
                 f"the robot model has nv = {model.nv}"
             )
+
+    def _fill(self, model: RobotModel) -> None:
         self._compute(model)
         A, b = self.objective.A, self.objective.b
         np.subtract(self.desired, self.drift, out=b)

@@ -97,6 +97,7 @@ class BaseOrientationTask(AccelerationTask):
         self.angular_velocity_ref = np.zeros(3)
         self.angular_acceleration_ff = np.zeros(3)
         self.error = np.zeros(3)
+        self._damping = np.zeros(3)  # K_d (ω^d - ω) of the last update [rad/s²]
         self._frame_rotation: np.ndarray | None = None  # base body frame in its joint frame
         self._frame_is_body = False  # that rotation is the identity
 
@@ -175,14 +176,16 @@ class BaseOrientationTask(AccelerationTask):
 
     def _compute(self, model: RobotModel) -> None:
         R = self.base_frame_rotation(model)
+        error, desired, damping = self.error, self.desired, self._damping
         if self.rotation_ref is None:
-            self.error[:] = tilt_error(R)
+            error[...] = tilt_error(R)
         else:
-            self.error[:] = pin.log3(self.rotation_ref @ R.T)
-        self.jacobian[:] = model.J_base[3:]
-        self.drift[:] = model.base_drift[3:]
-        self.desired[:] = (
-            self.angular_acceleration_ff
-            + self.kp * self.error
-            + self.kd * (self.angular_velocity_ref - model.base_omega_world)
-        )
+            error[...] = pin.log3(self.rotation_ref @ R.T)
+        self.jacobian[...] = model.J_base[3:]
+        self.drift[...] = model.base_drift[3:]
+        # ω̇^ff + K_p e_R + K_d (ω^d - ω), in place
+        np.subtract(self.angular_velocity_ref, model.base_omega_world, out=damping)
+        damping *= self.kd
+        np.multiply(self.kp, error, out=desired)
+        np.add(self.angular_acceleration_ff, desired, out=desired)
+        desired += damping

@@ -73,15 +73,25 @@ class CopTask(Task):
         self._wrench = [layout.wrench(i) for i in range(self.n_feet)]
         self.point = np.zeros(3)  # P = (p_x, p_y, z_ground) [m]
         # The rows' wrench columns, one (2, 6) block per foot: [[0, -r_z, r_y, 1, 0, 0],
-        # [r_z, 0, -r_x, 0, 1, 0]]; the constants are set here, r_i each update.
+        # [r_z, 0, -r_x, 0, 1, 0]], are one product K [r_0, …, r_{n-1}, 1] with K (2, 6 n, 3 n + 1)
+        # constant (entries ±1: the product is exact).
+        n = self.n_feet
         start, stop = self._wrench[0].start, self._wrench[-1].stop
         contiguous = all(w.start == start + 6 * i for i, w in enumerate(self._wrench))
         self._span = slice(start, stop) if contiguous else None  # every wrench block at once
-        self._blocks = np.zeros((2, self.n_feet, 6))  # (2, n_feet, 6)
-        self._blocks[0, :, 3] = 1.0
-        self._blocks[1, :, 4] = 1.0
-        self._rows = self._blocks.reshape(2, 6 * self.n_feet)  # (2, 6 n_feet) view
-        self._r = np.zeros((self.n_feet, 3))  # r_i = o_i - P (n_feet, 3) [m]
+        K = np.zeros((2, 6 * n, 3 * n + 1))
+        for i in range(n):
+            K[0, 6 * i + 1, 3 * i + 2] = -1.0  # m_P,x = m_x - r_z f_y + r_y f_z
+            K[0, 6 * i + 2, 3 * i + 1] = 1.0
+            K[0, 6 * i + 3, 3 * n] = 1.0
+            K[1, 6 * i + 0, 3 * i + 2] = 1.0  # m_P,y = m_y + r_z f_x - r_x f_z
+            K[1, 6 * i + 2, 3 * i + 0] = -1.0
+            K[1, 6 * i + 4, 3 * n] = 1.0
+        self._K = K
+        self._r_aug = np.zeros(3 * n + 1)  # [r_0, …, r_{n-1}, 1]
+        self._r_aug[-1] = 1.0
+        self._r = self._r_aug[:-1].reshape(n, 3)  # r_i = o_i - P (n_feet, 3) [m], a view
+        self._rows = np.zeros((2, 6 * n))  # the rows when the blocks are not contiguous
 
     def set_reference(self, cop: ArrayLike, ground_height: float = 0.0) -> None:
         """Desired COP.
@@ -94,26 +104,22 @@ class CopTask(Task):
         vector_parameter(ground_height, 1, f"{self.name}: ground_height", out=self.point[2:])
         self._mark_reference_set()
 
-    def _fill(self, model: RobotModel) -> None:
-        if len(model.sole_placements_world) < self.n_feet:
+    def _check_model(self, model: RobotModel) -> None:
+        if len(model.sole_frame_ids) < self.n_feet:
             raise WbcError(
                 f"{self.name}: layout has {self.n_feet} wrench blocks, "
-                f"the model {len(model.sole_placements_world)} soles"
+                f"the model {len(model.sole_frame_ids)} soles"
             )
-        r, blocks = self._r, self._blocks
-        placements = model.sole_placements_world
-        for i in range(self.n_feet):
-            r[i] = placements[i].translation
-        r -= self.point
-        np.negative(r[:, 2], out=blocks[0, :, 1])  # m_P,x = m_x - r_z f_y + r_y f_z
-        blocks[0, :, 2] = r[:, 1]
-        blocks[1, :, 0] = r[:, 2]  # m_P,y = m_y + r_z f_x - r_x f_z
-        np.negative(r[:, 0], out=blocks[1, :, 2])
+
+    def _fill(self, model: RobotModel) -> None:
+        np.subtract(model.sole_positions[: self.n_feet], self.point, out=self._r)
         A = self.objective.A
         if self._span is not None:
-            A[:, self._span] = self._rows
+            np.matmul(self._K, self._r_aug, out=A[:, self._span])
         else:
+            rows = self._rows
+            np.matmul(self._K, self._r_aug, out=rows)
             for i, block in enumerate(self._wrench):
-                A[:, block] = blocks[:, i]
+                A[:, block] = rows[:, 6 * i : 6 * i + 6]
         if self._constants_needed():
             self.objective.b[:] = 0.0

@@ -124,12 +124,15 @@ class FootContactTask(AccelerationTask):
         self._share_rows()
         super()._fill(model)
 
-    def _compute(self, model: RobotModel) -> None:
+    def _check_model(self, model: RobotModel) -> None:
+        super()._check_model(model)
         if self.foot >= len(model.sole_frame_ids):
             raise WbcError(
                 f"{self.name}: foot {self.foot} out of range; the model has "
                 f"{len(model.sole_frame_ids)} soles"
             )
+
+    def _compute(self, model: RobotModel) -> None:
         placement = model.sole_placements_world[self.foot]
         if self.anchor is None:
             self.anchor = pin.SE3(placement)

@@ -56,6 +56,7 @@ class PostureTask(AccelerationTask):
         self.velocities_ref = np.zeros(nj)
         self.accelerations_ff = np.zeros(nj)
         self._hold_current = True
+        self._damping = np.zeros(nj)  # K_d (v^ref - v_j) of the last update [rad/s²]
         self._selection_ready = False
         self._q_index: slice | np.ndarray = np.zeros(0, dtype=int)  # actuated q, v entries
         self._v_index: slice | np.ndarray = np.zeros(0, dtype=int)
@@ -88,13 +89,16 @@ class PostureTask(AccelerationTask):
         self._hold_current = positions is None
         self._mark_reference_set()
 
-    def _compute(self, model: RobotModel) -> None:
-        joints_v = model.actuated_v
-        if len(joints_v) != self.n_joints:
+    def _check_model(self, model: RobotModel) -> None:
+        super()._check_model(model)
+        if len(model.actuated_v) != self.n_joints:
             raise WbcError(
                 f"{self.name}: layout block 'tau' has {self.n_joints} entries, "
-                f"the robot {len(joints_v)} actuated joints"
+                f"the robot {len(model.actuated_v)} actuated joints"
             )
+
+    def _compute(self, model: RobotModel) -> None:
+        joints_v = model.actuated_v
         if not self._selection_ready:
             self.jacobian[:] = 0.0
             self.jacobian[np.arange(self.n_joints), joints_v] = 1.0
@@ -105,8 +109,11 @@ class PostureTask(AccelerationTask):
         if self._hold_current:
             self.positions_ref[:] = q_j
             self._hold_current = False
-        self.desired[:] = (
-            self.accelerations_ff
-            + self.kp * (self.positions_ref - q_j)
-            + self.kd * (self.velocities_ref - model.v[self._v_index])
-        )
+        # q̈^ff + K_p (q^ref - q_j) + K_d (v^ref - v_j), in place
+        desired, damping = self.desired, self._damping
+        np.subtract(self.velocities_ref, model.v[self._v_index], out=damping)
+        damping *= self.kd
+        np.subtract(self.positions_ref, q_j, out=desired)
+        desired *= self.kp
+        np.add(self.accelerations_ff, desired, out=desired)
+        desired += damping

@@ -113,7 +113,7 @@ class WrenchRegularization(Task):
         """Reference wrenches (n_feet, 6) (force [N], moment about the sole [N m], world); no
         arguments: zero."""
         array = wrenches if isinstance(wrenches, float | int) else np.asarray(wrenches, float)
-        if isinstance(array, np.ndarray) and array.ndim == 2:
+        if type(array) is np.ndarray and array.ndim == 2:
             if array.shape != (self.n_feet, 6):
                 raise WbcError(
                     f"{self.name}: wrenches must have shape ({self.n_feet}, 6), got {array.shape}"

@@ -96,12 +96,15 @@ class SwingFootTask(AccelerationTask):
         self.yaw = float(vector_parameter(yaw, 1, f"{self.name}: yaw")[0])
         self._mark_reference_set()
 
-    def _compute(self, model: RobotModel) -> None:
+    def _check_model(self, model: RobotModel) -> None:
+        super()._check_model(model)
         if self.foot >= len(model.sole_frame_ids):
             raise WbcError(
                 f"{self.name}: foot {self.foot} out of range; the model has "
                 f"{len(model.sole_frame_ids)} soles"
             )
+
+    def _compute(self, model: RobotModel) -> None:
         self.jacobian[:] = model.J_soles[self.foot]
         self.drift[:] = model.sole_drifts[self.foot]
         self.desired[:] = foot_acceleration(

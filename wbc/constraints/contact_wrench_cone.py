@@ -193,10 +193,13 @@ class ContactWrenchCone:
         self._active = True
         self._state: tuple[bool, float] | None = None  # what set_stance last applied
         self.set_normal_force_bounds(f_min, f_max)
+        self.set_active(True)  # every row's bounds
         self._rotation = np.zeros((6, 6))
-        self.set_sole_rotation(np.eye(3))
-        # diag(R_z^T, R_z^T) of update's ground frame: only the yaw entries change
+        # diag(R_z^T, R_z^T) of update's ground frame, a yaw: only the (x, y) entries change
         self._rotation_z = np.eye(6)
+        self._block_in = self.inequality.C  # the C whose wrench block view is held
+        self._C_block = self._block_in[:, self._block]  # (m, 6) view
+        self.set_sole_rotation(np.eye(3))
 
     @property
     def name(self) -> str:
@@ -224,9 +227,9 @@ class ContactWrenchCone:
         self._l_active[0] = f_min
         self._u_active[0] = f_max
         self._state = None
-        if self._active:
-            self.inequality.l[:] = self._l_active
-            self.inequality.u[:] = self._u_active
+        if self._active:  # the other rows are already the active ones (set_active)
+            self.inequality.l[0] = f_min
+            self.inequality.u[0] = f_max
 
     def set_active(self, active: bool) -> None:
         """Bound the wrench (True) or relax every row (False); the shape stays."""
@@ -242,10 +245,13 @@ class ContactWrenchCone:
         """:meth:`set_normal_force_bounds` ``(f_min)`` and :meth:`set_active` ``(active)``,
         skipped when both are what the last call set (the per-tick path of a strategy)."""
         state = (bool(active), float(f_min))
-        if state != self._state:
+        last = self._state
+        if last is None or last[0] != state[0]:
             self.set_normal_force_bounds(f_min)
             self.set_active(active)
-            self._state = state
+        elif last[1] != state[1]:  # the same rows on (or relaxed): only f_z's bounds change
+            self.set_normal_force_bounds(f_min)
+        self._state = state
 
     def set_sole_rotation(self, rotation_sole_to_world: np.ndarray) -> Inequality:
         """Rewrite C for a sole rotation R (3, 3): :math:`C = C^s\\,\\mathrm{diag}(R^T, R^T)`."""
@@ -271,7 +277,11 @@ class ContactWrenchCone:
         rotation[0, 0] = rotation[1, 1] = rotation[3, 3] = rotation[4, 4] = c
         rotation[0, 1] = rotation[3, 4] = s
         rotation[1, 0] = rotation[4, 3] = -s
-        np.matmul(self.rows_sole, rotation, out=self.inequality.C[:, self._block])
+        C = self.inequality.C
+        if C is not self._block_in:  # the block's view, per C array
+            self._block_in = C
+            self._C_block = C[:, self._block]
+        np.matmul(self.rows_sole, rotation, out=self._C_block)
         return self.inequality
 
 

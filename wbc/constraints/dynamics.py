@@ -25,7 +25,7 @@ from wbc.exceptions import WbcError
 from wbc.model.robot_model import RobotModel
 from wbc.qp.layout import VariableLayout
 from wbc.qp.records import Equality
-from wbc.tasks.base import block_size, count_feet, index_run
+from wbc.tasks.base import block_size, count_feet
 
 __all__ = ["DynamicsConstraint"]
 
@@ -61,7 +61,10 @@ class DynamicsConstraint:
             slice(start, self._wrench[-1].stop) if self._wrench and contiguous else None
         )
         self._wrench_columns: np.ndarray | None = None  # A's wrench columns (nv, n_feet, 6)
-        self._actuated: slice | np.ndarray = np.zeros(0, dtype=int)
+        self._A_dv = self.equality.A[:, self._dv]  # A's dv columns (nv, nv), a view
+        self._damping = np.zeros(self.nv)  # D on v's entries [N m s/rad]
+        self._J_soles: np.ndarray | None = None  # the model's J_soles whose transpose is held
+        self._J_soles_T = np.zeros((self.nv, self.n_feet, 6))
 
     def set_contacts(self, in_contact: Sequence[bool]) -> None:
         """Which feet transmit their wrench block (one flag per foot)."""
@@ -77,30 +80,36 @@ class DynamicsConstraint:
         """Fill A and b from the updated model; returns :attr:`equality` (same arrays)."""
         if model is not self._model:  # sizes checked once per model
             self._check_model(model)
+            # D on the actuated joints' entries of v, 0 on the base's: b = -(h + D v)
+            self._damping = np.zeros(self.nv)
+            self._damping[model.actuated_v] = model.joint_damping
             self._model = model
         A, b = self.equality.A, self.equality.b
         if self._selection_in is not A:  # once per A array (an assembler adopts the record's)
             A[:, self._tau] = 0.0
             A[model.actuated_v, np.arange(self._tau.start, self._tau.stop)] = -1.0  # -S^T
             self._selection_in = A
-            self._actuated = index_run(model.actuated_v)
+            self._A_dv = A[:, self._dv]
             # every wrench block at once, (nv, n_feet, 6), when they are contiguous
             span = self._wrench_span
             self._wrench_columns = None if span is None else A[:, span].reshape(self.nv, -1, 6)
-        A[:, self._dv] = model.M
+        self._A_dv[...] = model.M
         J_soles = model.J_soles
         columns = self._wrench_columns
         if columns is not None and self._all_in_contact:
-            np.negative(J_soles[: self.n_feet].transpose(2, 0, 1), out=columns)
+            if J_soles is not self._J_soles:  # (nv, n_feet, 6) view of the model's J_i^T
+                self._J_soles = J_soles
+                self._J_soles_T = J_soles[: self.n_feet].transpose(2, 0, 1)
+            np.negative(self._J_soles_T, out=columns)
         else:
             for i, block in enumerate(self._wrench):
                 if self.in_contact[i]:
                     np.negative(J_soles[i].T, out=A[:, block])
                 else:
                     A[:, block] = 0.0
-        np.negative(model.h, out=b)
-        act = self._actuated
-        b[act] -= model.joint_damping * model.v[act]
+        np.multiply(self._damping, model.v, out=b)
+        b += model.h
+        np.negative(b, out=b)
         return self.equality
 
     def _check_model(self, model: RobotModel) -> None:

@@ -105,7 +105,6 @@ class WbcQp:
                 time_limit=formulation.time_limit if time_limit is None else time_limit,
             )
         n_feet = len(formulation.sole_frames)
-        self._gravity = np.zeros(3)
         self._com_acceleration = np.zeros(3)
         self._wrench_reference = np.zeros((n_feet, 6))  # (α_i F_act, 0) per foot
         self._reference_forces = self._wrench_reference[:, :3]  # (n_feet, 3) view
@@ -159,11 +158,10 @@ class WbcQp:
         f_min = stance_min_force(self.cone, weight, contacts)
         formulation = self.formulation
         formulation.set_stance(contacts.stance, swing=contacts.swing, min_normal_force=f_min)
-        gravity, acceleration = self._gravity, self._com_acceleration
-        gravity[2] = -g
+        acceleration = self._com_acceleration  # F_act / m - g e_z
         w_act = balance.w_act
         np.divide(w_act[:3], model.mass, out=acceleration)
-        acceleration += gravity
+        acceleration[2] -= g
         self.com.set_reference(acceleration=acceleration)
         self.cop.set_reference(balance.cop_d)
         alpha = np.where(contacts.stance, balance.alpha, 0.0)

@@ -311,6 +311,8 @@ class AccelerationTask(Task):
         self.drift = np.zeros(rows)  # (m,)
         self.desired = np.zeros(rows)  # (m,)
         self.row_scale = 1.0
+        self._A_in = self.objective.A
+        self._A_dv = self._A_in[:, self._dv]  # (m, nv) view of A's dv columns
 
     def _check_model(self, model: RobotModel) -> None:
         if model.nv != self._nv:
@@ -321,16 +323,21 @@ class AccelerationTask(Task):
 
     def _fill(self, model: RobotModel) -> None:
         self._compute(model)
-        A, b = self.objective.A, self.objective.b
+        objective = self.objective
+        b = objective.b
         np.subtract(self.desired, self.drift, out=b)
         scale = self.row_scale
         if scale != 1.0:
             b *= scale
         if not self.constant_jacobian or self._constants_needed():
+            A = objective.A
+            if A is not self._A_in:  # A's dv columns, a view kept per A array
+                self._A_in = A
+                self._A_dv = A[:, self._dv]
             if scale == 1.0:
-                A[:, self._dv] = self.jacobian
+                self._A_dv[...] = self.jacobian
             else:
-                np.multiply(self.jacobian, scale, out=A[:, self._dv])
+                np.multiply(self.jacobian, scale, out=self._A_dv)
 
     def task_acceleration(self, dv: np.ndarray) -> np.ndarray:
         """Task acceleration :math:`J\\dot v + \\dot J v` (m,) for joint accelerations dv (nv,)."""

@@ -52,12 +52,17 @@ def tilt_error(rotation: np.ndarray) -> np.ndarray:
 
     Upside down (:math:`z_b = -e_z`) the axis is ambiguous; the world x axis is used.
     """
+    return np.array(_tilt_error(rotation))
+
+
+def _tilt_error(rotation: np.ndarray) -> list[float]:
+    """:func:`tilt_error` as three floats."""
     x, y, cos_angle = rotation[:, 2].tolist()  # z_b; z_b × e_z = (y, -x, 0)
     sin_angle = math.hypot(y, x)
     if sin_angle < 1e-12:
-        return np.zeros(3) if cos_angle > 0.0 else np.array([np.pi, 0.0, 0.0])
+        return [0.0, 0.0, 0.0] if cos_angle > 0.0 else [math.pi, 0.0, 0.0]
     k = math.atan2(sin_angle, cos_angle) / sin_angle
-    return np.array([k * y, k * -x, 0.0])
+    return [k * y, k * -x, 0.0]
 
 
 class BaseOrientationTask(AccelerationTask):
@@ -97,7 +102,6 @@ class BaseOrientationTask(AccelerationTask):
         self.angular_velocity_ref = np.zeros(3)
         self.angular_acceleration_ff = np.zeros(3)
         self.error = np.zeros(3)
-        self._damping = np.zeros(3)  # K_d (ω^d - ω) of the last update [rad/s²]
         self._frame_rotation: np.ndarray | None = None  # base body frame in its joint frame
         self._frame_is_body = False  # that rotation is the identity
 
@@ -176,16 +180,22 @@ class BaseOrientationTask(AccelerationTask):
 
     def _compute(self, model: RobotModel) -> None:
         R = self.base_frame_rotation(model)
-        error, desired, damping = self.error, self.desired, self._damping
         if self.rotation_ref is None:
-            error[...] = tilt_error(R)
+            error = _tilt_error(R)
         else:
-            error[...] = pin.log3(self.rotation_ref @ R.T)
+            error = pin.log3(self.rotation_ref @ R.T).tolist()
+        self.error[:] = error
         self.jacobian[...] = model.J_base[3:]
         self.drift[...] = model.base_drift[3:]
-        # ω̇^ff + K_p e_R + K_d (ω^d - ω), in place
-        np.subtract(self.angular_velocity_ref, model.base_omega_world, out=damping)
-        damping *= self.kd
-        np.multiply(self.kp, error, out=desired)
-        np.add(self.angular_acceleration_ff, desired, out=desired)
-        desired += damping
+        # ω̇^ff + K_p e_R + K_d (ω^d - ω), on floats
+        ex, ey, ez = error
+        fx, fy, fz = self.angular_acceleration_ff.tolist()
+        kpx, kpy, kpz = self.kp.tolist()
+        kdx, kdy, kdz = self.kd.tolist()
+        rx, ry, rz = self.angular_velocity_ref.tolist()
+        wx, wy, wz = model.base_omega_world.tolist()
+        self.desired[:] = (
+            fx + kpx * ex + kdx * (rx - wx),
+            fy + kpy * ey + kdy * (ry - wy),
+            fz + kpz * ez + kdz * (rz - wz),
+        )

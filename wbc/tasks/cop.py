@@ -72,6 +72,7 @@ class CopTask(Task):
             raise WbcError(f"{name}: the layout has no wrench block w0; blocks: {layout.names}")
         self._wrench = [layout.wrench(i) for i in range(self.n_feet)]
         self.point = np.zeros(3)  # P = (p_x, p_y, z_ground) [m]
+        self._cop, self._height = self.point[:2], self.point[2:]  # its views (2,), (1,)
         # The rows' wrench columns, one (2, 6) block per foot: [[0, -r_z, r_y, 1, 0, 0],
         # [r_z, 0, -r_x, 0, 1, 0]], are one product K [r_0, …, r_{n-1}, 1] with K (2, 6 n, 3 n + 1)
         # constant (entries ±1: the product is exact).
@@ -100,8 +101,8 @@ class CopTask(Task):
             cop: :math:`(p^d_x, p^d_y)` (2,) [m], world.
             ground_height: height :math:`z_g` of the ground plane [m].
         """
-        vector_parameter(cop, 2, f"{self.name}: cop", out=self.point[:2])
-        vector_parameter(ground_height, 1, f"{self.name}: ground_height", out=self.point[2:])
+        vector_parameter(cop, 2, f"{self.name}: cop", out=self._cop)
+        vector_parameter(ground_height, 1, f"{self.name}: ground_height", out=self._height)
         self._mark_reference_set()
 
     def _check_model(self, model: RobotModel) -> None:

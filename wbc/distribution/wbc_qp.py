@@ -164,7 +164,10 @@ class WbcQp:
         acceleration[2] -= g
         self.com.set_reference(acceleration=acceleration)
         self.cop.set_reference(balance.cop_d)
-        alpha = np.where(contacts.stance, balance.alpha, 0.0)
+        alpha = np.array(balance.alpha, dtype=float)
+        for foot, on in enumerate(contacts.stance):
+            if not on:
+                alpha[foot] = 0.0  # a swing foot carries nothing
         np.multiply(alpha[:, None], w_act[:3], out=self._reference_forces)  # α_i F_act
         self.wrench_regularization.set_reference(self._wrench_reference)
         return alpha

@@ -70,9 +70,10 @@ class AngularMomentumTask(AccelerationTask):
         self._mark_reference_set()
 
     def _compute(self, model: RobotModel) -> None:
-        self.jacobian[...] = model.A_G[3:]
+        J = model.A_G[3:]
+        self._jacobian[...] = J
         self.drift[...] = model.A_G_drift[3:]
-        np.dot(self.jacobian, model.v, out=self.momentum)
+        np.dot(J, model.v, out=self.momentum)
         desired = self.desired  # L̇^ff - K_L (L - L^d), in place
         np.subtract(self.momentum, self.momentum_ref, out=desired)
         desired *= self.kd

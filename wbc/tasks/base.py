@@ -281,11 +281,12 @@ class Task(ABC):
 class AccelerationTask(Task):
     """A task on the joint accelerations: :math:`J\\dot v + \\dot J v = a^d` (see module doc).
 
-    A concrete task implements :meth:`_compute`, which writes :attr:`jacobian`, :attr:`drift` and
-    :attr:`desired`; the rows can be scaled by a constant (:attr:`row_scale`, e.g. a mass).
+    A concrete task implements :meth:`_compute`, which writes into :attr:`jacobian`,
+    :attr:`drift` and :attr:`desired`; the rows can be scaled by a constant (:attr:`row_scale`,
+    e.g. a mass). While the rows are unscaled and J is recomputed each update, :attr:`jacobian`
+    is A's dv columns themselves (J is written once, not copied).
 
     Attributes:
-        jacobian: J (m, nv), valid after :meth:`update`.
         drift: :math:`\\dot J v` (m,), valid after :meth:`update`.
         desired: desired task acceleration :math:`a^d` (m,), valid after :meth:`update`.
         row_scale: constant factor applied to the rows of A and b [-].
@@ -307,12 +308,19 @@ class AccelerationTask(Task):
         super().__init__(layout, rows, weight=weight, priority=priority, name=name)
         self._dv = layout.slice("dv")
         self._nv = self._dv.stop - self._dv.start
-        self.jacobian = np.zeros((rows, self._nv))  # (m, nv)
         self.drift = np.zeros(rows)  # (m,)
         self.desired = np.zeros(rows)  # (m,)
         self.row_scale = 1.0
         self._A_in = self.objective.A
         self._A_dv = self._A_in[:, self._dv]  # (m, nv) view of A's dv columns
+        # J's storage: A's dv columns, or an array of its own for a constant J (A is zeroed when
+        # the task is off) and for scaled rows
+        self._jacobian = np.zeros((rows, self._nv)) if self.constant_jacobian else self._A_dv
+
+    @property
+    def jacobian(self) -> np.ndarray:
+        """J (m, nv), valid after :meth:`update` (write into it in ``_compute``)."""
+        return self._jacobian
 
     def _check_model(self, model: RobotModel) -> None:
         if model.nv != self._nv:
@@ -322,22 +330,29 @@ class AccelerationTask(Task):
             )
 
     def _fill(self, model: RobotModel) -> None:
+        A = self.objective.A
+        if A is not self._A_in:  # the rows were adopted (values copied): views of the new A
+            in_rows = self._jacobian is self._A_dv
+            self._A_in = A
+            self._A_dv = A[:, self._dv]
+            if in_rows:
+                self._jacobian = self._A_dv
         self._compute(model)
-        objective = self.objective
-        b = objective.b
+        b = self.objective.b
         np.subtract(self.desired, self.drift, out=b)
         scale = self.row_scale
+        jacobian = self._jacobian
         if scale != 1.0:
             b *= scale
-        if not self.constant_jacobian or self._constants_needed():
-            A = objective.A
-            if A is not self._A_in:  # A's dv columns, a view kept per A array
-                self._A_in = A
-                self._A_dv = A[:, self._dv]
+            if jacobian is self._A_dv:  # scaled rows: J moves to an array of its own
+                jacobian = self._jacobian = jacobian.copy()
+                np.multiply(jacobian, scale, out=self._A_dv)
+                return
+        if jacobian is not self._A_dv and (not self.constant_jacobian or self._constants_needed()):
             if scale == 1.0:
-                self._A_dv[...] = self.jacobian
+                self._A_dv[...] = jacobian
             else:
-                np.multiply(self.jacobian, scale, out=self._A_dv)
+                np.multiply(jacobian, scale, out=self._A_dv)
 
     def task_acceleration(self, dv: np.ndarray) -> np.ndarray:
         """Task acceleration :math:`J\\dot v + \\dot J v` (m,) for joint accelerations dv (nv,)."""

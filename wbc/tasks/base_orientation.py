@@ -185,7 +185,7 @@ class BaseOrientationTask(AccelerationTask):
         else:
             error = pin.log3(self.rotation_ref @ R.T).tolist()
         self.error[:] = error
-        self.jacobian[...] = model.J_base[3:]
+        self._jacobian[...] = model.J_base[3:]
         self.drift[...] = model.base_drift[3:]
         # ω̇^ff + K_p e_R + K_d (ω^d - ω), on floats
         ex, ey, ez = error

@@ -101,7 +101,7 @@ class ComTask(AccelerationTask):
         if self._hold_current:
             self.position_ref[:] = model.com
             self._hold_current = False
-        self.jacobian[:] = model.J_com
+        self._jacobian[...] = model.J_com
         self.drift[:] = model.com_drift
         if self._feedback:
             self.desired[:] = (

@@ -133,10 +133,9 @@ class FootContactTask(AccelerationTask):
             )
 
     def _compute(self, model: RobotModel) -> None:
-        placement = model.sole_placements_world[self.foot]
         if self.anchor is None:
-            self.anchor = pin.SE3(placement)
-        self.jacobian[:] = model.J_soles[self.foot]
+            self.anchor = pin.SE3(model.sole_placements_world[self.foot])
+        self._jacobian[...] = model.J_soles[self.foot]
         self.drift[:] = model.sole_drifts[self.foot]
         a = self.desired
         if self._rigid:
@@ -145,6 +144,7 @@ class FootContactTask(AccelerationTask):
         if self._damping_only:  # kp = kp_rot = 0 (the presets): a = -kd (ṗ, ω)
             np.multiply(twist, self._minus_kd, out=a)
             return
+        placement = model.sole_placements_world[self.foot]
         a[:3] = self.kp * (self.anchor.translation - placement.translation) - self.kd * twist[:3]
         a[3:] = (
             self.kp_rot * pin.log3(self.anchor.rotation @ placement.rotation.T)

@@ -105,7 +105,7 @@ class SwingFootTask(AccelerationTask):
             )
 
     def _compute(self, model: RobotModel) -> None:
-        self.jacobian[:] = model.J_soles[self.foot]
+        self._jacobian[...] = model.J_soles[self.foot]
         self.drift[:] = model.sole_drifts[self.foot]
         self.desired[:] = foot_acceleration(
             model,

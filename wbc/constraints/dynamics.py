@@ -62,7 +62,7 @@ class DynamicsConstraint:
         )
         self._wrench_columns: np.ndarray | None = None  # A's wrench columns (nv, n_feet, 6)
         self._A_dv = self.equality.A[:, self._dv]  # A's dv columns (nv, nv), a view
-        self._damping = np.zeros(self.nv)  # D on v's entries [N m s/rad]
+        self._minus_damping = np.zeros(self.nv)  # -D on v's entries [N m s/rad]
         self._J_soles: np.ndarray | None = None  # the model's J_soles whose transpose is held
         self._J_soles_T = np.zeros((self.nv, self.n_feet, 6))
 
@@ -80,9 +80,9 @@ class DynamicsConstraint:
         """Fill A and b from the updated model; returns :attr:`equality` (same arrays)."""
         if model is not self._model:  # sizes checked once per model
             self._check_model(model)
-            # D on the actuated joints' entries of v, 0 on the base's: b = -(h + D v)
-            self._damping = np.zeros(self.nv)
-            self._damping[model.actuated_v] = model.joint_damping
+            # -D on the actuated joints' entries of v, 0 on the base's: b = (-D) v - h
+            self._minus_damping = np.zeros(self.nv)
+            self._minus_damping[model.actuated_v] = -model.joint_damping
             self._model = model
         A, b = self.equality.A, self.equality.b
         if self._selection_in is not A:  # once per A array (an assembler adopts the record's)
@@ -107,9 +107,8 @@ class DynamicsConstraint:
                     np.negative(J_soles[i].T, out=A[:, block])
                 else:
                     A[:, block] = 0.0
-        np.multiply(self._damping, model.v, out=b)
-        b += model.h
-        np.negative(b, out=b)
+        np.multiply(self._minus_damping, model.v, out=b)
+        b -= model.h
         return self.equality
 
     def _check_model(self, model: RobotModel) -> None:

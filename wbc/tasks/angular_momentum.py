@@ -74,7 +74,9 @@ class AngularMomentumTask(AccelerationTask):
         self._jacobian[...] = J
         self.drift[...] = model.A_G_drift[3:]
         np.dot(J, model.v, out=self.momentum)
-        desired = self.desired  # L̇^ff - K_L (L - L^d), in place
-        np.subtract(self.momentum, self.momentum_ref, out=desired)
-        desired *= self.kd
-        np.subtract(self.rate_ff, desired, out=desired)
+        # L̇^ff - K_L (L - L^d), on floats
+        lx, ly, lz = self.momentum.tolist()
+        rx, ry, rz = self.momentum_ref.tolist()
+        fx, fy, fz = self.rate_ff.tolist()
+        kx, ky, kz = self.kd.tolist()
+        self.desired[:] = (fx - kx * (lx - rx), fy - ky * (ly - ry), fz - kz * (lz - rz))

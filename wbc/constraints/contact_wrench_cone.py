@@ -193,7 +193,12 @@ class ContactWrenchCone:
         self._active = True
         self._state: tuple[bool, float] | None = None  # what set_stance last applied
         self.set_normal_force_bounds(f_min, f_max)
+        self.set_active(True)  # every row's bounds
         self._rotation = np.zeros((6, 6))
+        # diag(R_z^T, R_z^T) of update's ground frame, a yaw: only the (x, y) entries change
+        self._rotation_z = np.eye(6)
+        self._block_in = self.inequality.C  # the C whose wrench block view is held
+        self._C_block = self._block_in[:, self._block]  # (m, 6) view
         self.set_sole_rotation(np.eye(3))
 
     @property
@@ -214,17 +219,17 @@ class ContactWrenchCone:
     def set_normal_force_bounds(self, f_min: float, f_max: float = np.inf) -> None:
         """Normal force bounds [N]: :math:`0 \\le f_{min} \\le f_{max}` (f_max may be inf)."""
         f_min, f_max = float(f_min), float(f_max)
-        if not (np.isfinite(f_min) and f_min >= 0.0):
+        if not (math.isfinite(f_min) and f_min >= 0.0):
             raise WbcError(f"{self.name}: f_min must be finite and >= 0 [N], got {f_min}")
-        if np.isnan(f_max) or f_max < f_min:
+        if math.isnan(f_max) or f_max < f_min:
             raise WbcError(f"{self.name}: f_max must be >= f_min = {f_min} [N], got {f_max}")
         self.f_min, self.f_max = f_min, f_max
         self._l_active[0] = f_min
         self._u_active[0] = f_max
         self._state = None
-        if self._active:
-            self.inequality.l[:] = self._l_active
-            self.inequality.u[:] = self._u_active
+        if self._active:  # the other rows are already the active ones (set_active)
+            self.inequality.l[0] = f_min
+            self.inequality.u[0] = f_max
 
     def set_active(self, active: bool) -> None:
         """Bound the wrench (True) or relax every row (False); the shape stays."""
@@ -240,10 +245,13 @@ class ContactWrenchCone:
         """:meth:`set_normal_force_bounds` ``(f_min)`` and :meth:`set_active` ``(active)``,
         skipped when both are what the last call set (the per-tick path of a strategy)."""
         state = (bool(active), float(f_min))
-        if state != self._state:
+        last = self._state
+        if last is None or last[0] != state[0]:
             self.set_normal_force_bounds(f_min)
             self.set_active(active)
-            self._state = state
+        elif last[1] != state[1]:  # the same rows on (or relaxed): only f_z's bounds change
+            self.set_normal_force_bounds(f_min)
+        self._state = state
 
     def set_sole_rotation(self, rotation_sole_to_world: np.ndarray) -> Inequality:
         """Rewrite C for a sole rotation R (3, 3): :math:`C = C^s\\,\\mathrm{diag}(R^T, R^T)`."""
@@ -257,12 +265,24 @@ class ContactWrenchCone:
     def update(self, model: RobotModel) -> Inequality:
         """Rotate the rows into the ground frame under the sole (:func:`ground_frame_of_sole`);
         returns :attr:`inequality`."""
-        if self.foot >= len(model.sole_placements_world):
+        rotations = model.sole_rotations
+        if self.foot >= len(rotations):
             raise WbcError(
-                f"{self.name}: foot {self.foot} out of range; the model has "
-                f"{len(model.sole_placements_world)} soles"
+                f"{self.name}: foot {self.foot} out of range; the model has {len(rotations)} soles"
             )
-        return self.set_sole_rotation(ground_frame_of_sole(model, self.foot))
+        R = rotations[self.foot]  # sole to world; its yaw as in ground_frame_of_sole
+        yaw = math.atan2(R[1, 0], R[0, 0])
+        c, s = math.cos(yaw), math.sin(yaw)
+        rotation = self._rotation_z  # R_z^T = [[c, s, 0], [-s, c, 0], [0, 0, 1]], twice
+        rotation[0, 0] = rotation[1, 1] = rotation[3, 3] = rotation[4, 4] = c
+        rotation[0, 1] = rotation[3, 4] = s
+        rotation[1, 0] = rotation[4, 3] = -s
+        C = self.inequality.C
+        if C is not self._block_in:  # the block's view, per C array
+            self._block_in = C
+            self._C_block = C[:, self._block]
+        np.matmul(self.rows_sole, rotation, out=self._C_block)
+        return self.inequality
 
 
 def stance_min_force(cone: ConeParams, weight: float, contacts: ContactPlan) -> float:

@@ -70,7 +70,13 @@ class AngularMomentumTask(AccelerationTask):
         self._mark_reference_set()
 
     def _compute(self, model: RobotModel) -> None:
-        self.jacobian[:] = model.A_G[3:]
-        self.drift[:] = model.A_G_drift[3:]
-        np.dot(self.jacobian, model.v, out=self.momentum)
-        self.desired[:] = self.rate_ff - self.kd * (self.momentum - self.momentum_ref)
+        J = model.A_G[3:]
+        self._jacobian[...] = J
+        self.drift[...] = model.A_G_drift[3:]
+        np.dot(J, model.v, out=self.momentum)
+        # L̇^ff - K_L (L - L^d), on floats
+        lx, ly, lz = self.momentum.tolist()
+        rx, ry, rz = self.momentum_ref.tolist()
+        fx, fy, fz = self.rate_ff.tolist()
+        kx, ky, kz = self.kd.tolist()
+        self.desired[:] = (fx - kx * (lx - rx), fy - ky * (ly - ry), fz - kz * (lz - rz))

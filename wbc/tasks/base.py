@@ -90,6 +90,17 @@ def vector_parameter(
             return np.full(size, scalar)
         out.fill(scalar)
         return out
+    if type(value) is np.ndarray and value.shape == (size,) and value.dtype == np.float64:
+        # the per-tick path of an array: Σx (Python floats) is finite only if every entry is
+        # (a finite sum that overflows falls back to isfinite)
+        if not math.isfinite(sum(value.tolist())) and not np.all(np.isfinite(value)):
+            raise WbcError(f"{name}: values must be finite, got {value}")
+        if nonnegative and np.any(value < 0.0):
+            raise WbcError(f"{name}: values must be >= 0, got {value}")
+        if out is None:
+            return value.copy()
+        out[...] = value
+        return out
     array = np.asarray(value, dtype=float)
     if array.ndim == 0:
         array = np.full(size, float(array))
@@ -155,6 +166,7 @@ class Task(ABC):
         self.objective = Objective.zeros(name, rows, layout.size, 0.0, 0)
         self._active = True
         self._has_reference = False
+        self._model: RobotModel | None = None  # the model last checked by _check_model
         # The A array whose constant entries (a task's fixed pattern) are written; None: to do.
         self._constants_in: np.ndarray | None = None
         self.set_priority(priority)
@@ -247,8 +259,15 @@ class Task(ABC):
                     f"task {self.name!r} ({type(self).__name__}): update() before its reference "
                     f"was set; call set_reference(...) first"
                 )
+            if model is not self._model:  # sizes checked once per model
+                self._check_model(model)
+                self._model = model
             self._fill(model)
         return self.objective
+
+    def _check_model(self, model: RobotModel) -> None:  # noqa: B027 - an optional hook
+        """Raise WbcError if ``model`` does not fit the task (its sizes; called at the first
+        :meth:`update` with that model, before :meth:`_fill`; none here)."""
 
     @abstractmethod
     def _fill(self, model: RobotModel) -> None:
@@ -262,11 +281,12 @@ class Task(ABC):
 class AccelerationTask(Task):
     """A task on the joint accelerations: :math:`J\\dot v + \\dot J v = a^d` (see module doc).
 
-    A concrete task implements :meth:`_compute`, which writes :attr:`jacobian`, :attr:`drift` and
-    :attr:`desired`; the rows can be scaled by a constant (:attr:`row_scale`, e.g. a mass).
+    A concrete task implements :meth:`_compute`, which writes into :attr:`jacobian`,
+    :attr:`drift` and :attr:`desired`; the rows can be scaled by a constant (:attr:`row_scale`,
+    e.g. a mass). While the rows are unscaled and J is recomputed each update, :attr:`jacobian`
+    is A's dv columns themselves (J is written once, not copied).
 
     Attributes:
-        jacobian: J (m, nv), valid after :meth:`update`.
         drift: :math:`\\dot J v` (m,), valid after :meth:`update`.
         desired: desired task acceleration :math:`a^d` (m,), valid after :meth:`update`.
         row_scale: constant factor applied to the rows of A and b [-].
@@ -288,28 +308,51 @@ class AccelerationTask(Task):
         super().__init__(layout, rows, weight=weight, priority=priority, name=name)
         self._dv = layout.slice("dv")
         self._nv = self._dv.stop - self._dv.start
-        self.jacobian = np.zeros((rows, self._nv))  # (m, nv)
         self.drift = np.zeros(rows)  # (m,)
         self.desired = np.zeros(rows)  # (m,)
         self.row_scale = 1.0
+        self._A_in = self.objective.A
+        self._A_dv = self._A_in[:, self._dv]  # (m, nv) view of A's dv columns
+        # J's storage: A's dv columns, or an array of its own for a constant J (A is zeroed when
+        # the task is off) and for scaled rows
+        self._jacobian = np.zeros((rows, self._nv)) if self.constant_jacobian else self._A_dv
 
-    def _fill(self, model: RobotModel) -> None:
+    @property
+    def jacobian(self) -> np.ndarray:
+        """J (m, nv), valid after :meth:`update` (write into it in ``_compute``)."""
+        return self._jacobian
+
+    def _check_model(self, model: RobotModel) -> None:
         if model.nv != self._nv:
             raise WbcError(
                 f"task {self.name!r}: layout block 'dv' has {self._nv} entries, "
                 f"the robot model has nv = {model.nv}"
             )
+
+    def _fill(self, model: RobotModel) -> None:
+        A = self.objective.A
+        if A is not self._A_in:  # the rows were adopted (values copied): views of the new A
+            in_rows = self._jacobian is self._A_dv
+            self._A_in = A
+            self._A_dv = A[:, self._dv]
+            if in_rows:
+                self._jacobian = self._A_dv
         self._compute(model)
-        A, b = self.objective.A, self.objective.b
+        b = self.objective.b
         np.subtract(self.desired, self.drift, out=b)
         scale = self.row_scale
+        jacobian = self._jacobian
         if scale != 1.0:
             b *= scale
-        if not self.constant_jacobian or self._constants_needed():
+            if jacobian is self._A_dv:  # scaled rows: J moves to an array of its own
+                jacobian = self._jacobian = jacobian.copy()
+                np.multiply(jacobian, scale, out=self._A_dv)
+                return
+        if jacobian is not self._A_dv and (not self.constant_jacobian or self._constants_needed()):
             if scale == 1.0:
-                A[:, self._dv] = self.jacobian
+                self._A_dv[...] = jacobian
             else:
-                np.multiply(self.jacobian, scale, out=A[:, self._dv])
+                np.multiply(jacobian, scale, out=self._A_dv)
 
     def task_acceleration(self, dv: np.ndarray) -> np.ndarray:
         """Task acceleration :math:`J\\dot v + \\dot J v` (m,) for joint accelerations dv (nv,)."""

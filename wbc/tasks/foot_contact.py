@@ -124,16 +124,18 @@ class FootContactTask(AccelerationTask):
         self._share_rows()
         super()._fill(model)
 
-    def _compute(self, model: RobotModel) -> None:
+    def _check_model(self, model: RobotModel) -> None:
+        super()._check_model(model)
         if self.foot >= len(model.sole_frame_ids):
             raise WbcError(
                 f"{self.name}: foot {self.foot} out of range; the model has "
                 f"{len(model.sole_frame_ids)} soles"
             )
-        placement = model.sole_placements_world[self.foot]
+
+    def _compute(self, model: RobotModel) -> None:
         if self.anchor is None:
-            self.anchor = pin.SE3(placement)
-        self.jacobian[:] = model.J_soles[self.foot]
+            self.anchor = pin.SE3(model.sole_placements_world[self.foot])
+        self._jacobian[...] = model.J_soles[self.foot]
         self.drift[:] = model.sole_drifts[self.foot]
         a = self.desired
         if self._rigid:
@@ -142,6 +144,7 @@ class FootContactTask(AccelerationTask):
         if self._damping_only:  # kp = kp_rot = 0 (the presets): a = -kd (ṗ, ω)
             np.multiply(twist, self._minus_kd, out=a)
             return
+        placement = model.sole_placements_world[self.foot]
         a[:3] = self.kp * (self.anchor.translation - placement.translation) - self.kd * twist[:3]
         a[3:] = (
             self.kp_rot * pin.log3(self.anchor.rotation @ placement.rotation.T)

@@ -128,6 +128,7 @@ PERSISTENT_SOLVERS = ("daqp", "osqp", "proxqp")
 _DAQP_INF = 1e30  # DAQP's infinity
 _DAQP_EQUALITY = 5  # sense flags: ACTIVE (1) | IMMUTABLE (4)
 _DAQP_ACTIVE, _DAQP_LOWER = 1, 2
+_DAQP_ACTIVE_LOWER = np.intc(_DAQP_ACTIVE | _DAQP_LOWER)
 _DAQP_EXIT = {
     2: "soft optimal",
     1: "solved",
@@ -223,6 +224,8 @@ class QpBackend(ABC):
         self.cold_retries = 0
         self._warm = False  # the solver holds an accepted solution to start from
         self._last: _Attempt | None = None  # the last accepted attempt
+        n = self.n  # work arrays of the residual checks
+        self._Hx, self._r, self._force = np.empty(n), np.empty(n), np.empty(n)
 
     @property
     def has_warm_start(self) -> bool:
@@ -256,8 +259,7 @@ class QpBackend(ABC):
         """
         t0 = time.perf_counter()
         self._check_shape(problem)
-        zero_eq, zero_in = problem.zero_rows()
-        reason = problem.trivial_infeasibility(self.accept_primal_tol, zero_eq, zero_in)
+        zero_eq, zero_in, reason = problem.screen(self.accept_primal_tol)
         if reason is not None:
             solution = _no_solution(problem, self.solver, f"infeasible: {reason}")
             solution = replace(solution, build_time=time.perf_counter() - t0)
@@ -291,19 +293,19 @@ class QpBackend(ABC):
 
     @abstractmethod
     def _attempt(
-        self, problem: QpProblem, zero_eq: np.ndarray, zero_in: np.ndarray, warm: bool
+        self,
+        problem: QpProblem,
+        zero_eq: np.ndarray | None,
+        zero_in: np.ndarray | None,
+        warm: bool,
     ) -> _Attempt:
         """One solver call on ``problem``; ``zero_eq``/``zero_in`` mask its relaxed rows (they
-        hold: checked); ``warm``: start from :attr:`_last`."""
+        hold: checked), both None when it has none; ``warm``: start from :attr:`_last`."""
 
     def _check_shape(self, problem: QpProblem) -> None:
         n = self.n
-        if (
-            problem.H.shape != (n, n)
-            or problem.g.shape != (n,)
-            or problem.A.shape != (self.n_eq, n)
-            or problem.C.shape != (self.n_ineq, n)
-        ):
+        shapes = (problem.H.shape, problem.g.shape, problem.A.shape, problem.C.shape)
+        if shapes != ((n, n), (n,), (self.n_eq, n), (self.n_ineq, n)):
             raise SolverError(
                 f"{self.solver} backend for {n} variables, {self.n_eq} equality and "
                 f"{self.n_ineq} inequality rows got a problem with {problem.g.shape[0]} "
@@ -314,19 +316,19 @@ class QpBackend(ABC):
     def _check(self, problem: QpProblem, a: _Attempt, warm: bool, check_time: float) -> Solution:
         """The :class:`Solution` of an attempt, "solved" accepted only with residuals in bounds."""
         x = a.x
-        has_x = x is not None and x.shape == (self.n,) and np.isfinite(x).all()
+        n = self.n
+        has_x = x is not None and x.shape == (n,) and np.count_nonzero(np.isfinite(x)) == n
         status = a.status
         dual: float | None = None
         if x is not None and has_x:
             g = problem.g
-            Hx = problem.H @ x
+            Hx = np.dot(problem.H, x, out=self._Hx)
             objective = 0.5 * float(x @ Hx) + float(g @ x)
             primal = problem.primal_residual(x)
-            if a.y is not None and a.z is not None and a.z_box is not None:
-                r = Hx + g  # stationarity: H x + g + A^T y + C^T z + z_box = 0
-                r += problem.A.T @ a.y
-                r += problem.C.T @ a.z
-                r += a.z_box
+            force = self._multiplier_force(problem, a)
+            if force is not None:
+                r = np.add(Hx, g, out=self._r)  # stationarity: H x + g + A^T y + C^T z + z_box
+                r += force
                 dual = float(np.abs(r, out=r).max())
             elif a.dual_residual is not None:
                 dual = float(a.dual_residual)
@@ -340,23 +342,32 @@ class QpBackend(ABC):
                     found = False
                     status = f"{status}, {rejection}"
         else:
-            x = np.full(self.n, np.nan)
+            x = np.full(n, np.nan)
             primal, objective, found = np.inf, np.nan, False
             if a.solved:
                 status = f"{status}, but x is missing or not finite"
         return Solution(
-            x=x,
-            found=found,
-            status=status,
-            solver=self.solver,
-            iterations=a.iterations,
-            solve_time=a.solve_time,
-            build_time=check_time + a.build_time,
-            primal_residual=primal,
-            dual_residual=dual,
-            objective=objective,
-            warm_started=warm,
+            x,
+            found,
+            status,
+            self.solver,
+            a.iterations,
+            a.solve_time,
+            check_time + a.build_time,
+            primal,
+            dual,
+            objective,
+            warm,
         )
+
+    def _multiplier_force(self, problem: QpProblem, a: _Attempt) -> np.ndarray | None:
+        """:math:`A^T y + C^T z + z_{box}` (n,) of the attempt's multipliers, None without
+        them (a work array: valid until the next call)."""
+        if a.y is None or a.z is None or a.z_box is None:
+            return None
+        force = np.add(problem.A.T @ a.y, a.z_box, out=self._force)
+        force += problem.C.T @ a.z
+        return force
 
     def _dual_rejection(self, dual: float, Hx: np.ndarray, g: np.ndarray) -> str | None:
         """Why a dual residual is too large (relative to the cost's scale), or None."""
@@ -655,64 +666,103 @@ class DaqpBackend(QpBackend):
         self._settings = merged
         n, me, mi = self.n, self.n_eq, self.n_ineq
         m = n + mi + me
+        # DAQP's arrays: its rows [C; A] and sides, for a problem that does not hold them in
+        # its own stack (one not made by QpProblem.zeros); its clipped sides, its flags
         self._G = np.zeros((mi + me, n))  # (mi + me, n): [C; A]
-        self._bu = np.empty(m)
-        self._bl = np.empty(m)
-        self._sense_base = np.zeros(m, dtype=np.intc)
-        self._sense_base[n + mi :] = _DAQP_EQUALITY
-        self._sense = np.empty(m, dtype=np.intc)
+        self._upper, self._lower = np.empty(m), np.empty(m)  # [ub; u; b], [lb; l; b]
+        self._bu, self._bl = np.empty(m), np.empty(m)
+        self._sense = np.zeros(m, dtype=np.intc)
+        self._sense[n + mi :] = _DAQP_EQUALITY
+        self._eq_freed = False  # some equality rows' flags were cleared (relaxed rows)
+        # the warm start's work arrays, on the mutable rows (the bounds, then C)
+        self._at_upper = np.empty(n + mi, dtype=bool)
+        self._at_lower = np.empty(n + mi, dtype=bool)
+        self._finite = np.empty(n + mi, dtype=bool)
+        self._status = {flag: f"{text} (exitflag {flag})" for flag, text in _DAQP_EXIT.items()}
+
+    def _daqp_rows(self, problem: QpProblem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """DAQP's rows :math:`[C; A]` and the sides :math:`[ub; u; b]`, :math:`[lb; l; b]`:
+        the problem's own stack when it has one (no copy), else this backend's copies."""
+        p, n, mi = problem, self.n, self.n_ineq
+        stack = p._stacked()
+        if stack is not None:
+            np.copyto(stack.upper_b, p.b)
+            return stack.rows, stack.upper, stack.lower
+        G, upper, lower = self._G, self._upper, self._lower
+        G[:mi], G[mi:] = p.C, p.A
+        upper[:n], upper[n : n + mi], upper[n + mi :] = p.ub, p.u, p.b
+        lower[:n], lower[n : n + mi], lower[n + mi :] = p.lb, p.l, p.b
+        return G, upper, lower
 
     def _attempt(
-        self, problem: QpProblem, zero_eq: np.ndarray, zero_in: np.ndarray, warm: bool
+        self,
+        problem: QpProblem,
+        zero_eq: np.ndarray | None,
+        zero_in: np.ndarray | None,
+        warm: bool,
     ) -> _Attempt:
         t0 = time.perf_counter()
         p, n, mi = problem, self.n, self.n_ineq
-        G, bu, bl, sense = self._G, self._bu, self._bl, self._sense
-        G[:mi] = p.C
-        G[mi:] = p.A
-        bu[:n] = p.ub
-        bl[:n] = p.lb
-        bu[n : n + mi] = p.u
-        bl[n : n + mi] = p.l
-        bu[n + mi :] = p.b
-        bl[n + mi :] = p.b
-        np.copyto(sense, self._sense_base)
-        if np.count_nonzero(zero_in):  # relaxed rows: free (DAQP would ignore a zero row)
-            bu[n : n + mi][zero_in] = np.inf
-            bl[n : n + mi][zero_in] = -np.inf
-        if np.count_nonzero(zero_eq):
-            bu[n + mi :][zero_eq] = np.inf
-            bl[n + mi :][zero_eq] = -np.inf
+        bu, bl, sense = self._bu, self._bl, self._sense
+        G, upper, lower = self._daqp_rows(p)
+        np.minimum(upper, _DAQP_INF, out=bu)  # DAQP's infinity
+        np.maximum(lower, -_DAQP_INF, out=bl)
+        if self._eq_freed:
+            sense[n + mi :] = _DAQP_EQUALITY
+            self._eq_freed = False
+        if zero_in is not None and zero_eq is not None:  # relaxed rows: free
+            bu[n : n + mi][zero_in] = _DAQP_INF  # (DAQP would ignore a zero row)
+            bl[n : n + mi][zero_in] = -_DAQP_INF
+            bu[n + mi :][zero_eq] = _DAQP_INF
+            bl[n + mi :][zero_eq] = -_DAQP_INF
             sense[n + mi :][zero_eq] = 0
-        np.minimum(bu, _DAQP_INF, out=bu)
-        np.maximum(bl, -_DAQP_INF, out=bl)
+            self._eq_freed = True
+        mutable = sense[: n + mi]
         if warm and self._last is not None:
             # The last accepted working set: rows with a nonzero multiplier, at the side it
-            # pushes against, if that side is still finite (not a row relaxed since).
+            # pushes against, if that side is still finite (not a row relaxed since):
+            # ACTIVE (1) at the upper side, ACTIVE | LOWER (3) at the lower one.
             lam = self._last.raw[: n + mi]  # the mutable rows' multipliers
-            upper = (lam > 0.0) & (bu[: n + mi] < _DAQP_INF)
-            lower = (lam < 0.0) & (bl[: n + mi] > -_DAQP_INF)
-            mutable = sense[: n + mi]
-            mutable[upper] |= _DAQP_ACTIVE
-            mutable[lower] |= _DAQP_ACTIVE | _DAQP_LOWER
+            at_upper, at_lower, finite = self._at_upper, self._at_lower, self._finite
+            np.greater(lam, 0.0, out=at_upper)
+            at_upper &= np.less(bu[: n + mi], _DAQP_INF, out=finite)
+            np.less(lam, 0.0, out=at_lower)
+            at_lower &= np.greater(bl[: n + mi], -_DAQP_INF, out=finite)
+            np.multiply(at_lower, _DAQP_ACTIVE_LOWER, out=mutable)
+            np.add(mutable, at_upper, out=mutable)  # + ACTIVE (True = 1)
+        else:
+            mutable.fill(0)
         H, g = np.ascontiguousarray(p.H), np.ascontiguousarray(p.g)  # DAQP reads raw memory
         t1 = time.perf_counter()
         x, _, exitflag, info = daqp.solve(H, g, G, bu, bl, sense, **self._settings)
         t2 = time.perf_counter()
         lam = info["lam"]
         solved = exitflag == 1
+        status = self._status.get(exitflag)
         return _Attempt(
-            x=np.asarray(x) if solved else None,  # no iterate is worth keeping otherwise
-            y=lam[n + mi :],
-            z=lam[n : n + mi],
-            z_box=lam[:n],
-            solved=solved,
-            status=f"{_DAQP_EXIT.get(exitflag, 'unknown')} (exitflag {exitflag})",
-            iterations=int(info["iterations"]),
-            solve_time=t2 - t1,
-            build_time=t1 - t0,
-            raw=lam,
+            x if solved else None,  # no iterate is worth keeping otherwise
+            lam[n + mi :],
+            lam[n : n + mi],
+            lam[:n],
+            solved,
+            f"unknown (exitflag {exitflag})" if status is None else status,
+            int(info["iterations"]),
+            t2 - t1,
+            t1 - t0,
+            None,
+            lam,
         )
+
+    def _multiplier_force(self, problem: QpProblem, a: _Attempt) -> np.ndarray | None:
+        """:math:`[I; C; A]^T \\lambda` of DAQP's multipliers (in that order): one product with
+        the problem's stack, or two with this backend's copy of the rows."""
+        stack = problem._stacked()
+        if stack is not None:
+            return np.dot(a.raw, stack.K, out=self._force)
+        n = self.n
+        force = np.dot(a.raw[n:], self._G, out=self._force)
+        force += a.raw[:n]
+        return force
 
 
 def _daqp_setting_names() -> set[str]:

@@ -36,7 +36,7 @@ import numpy as np
 
 from wbc.exceptions import WbcError
 from wbc.qp.layout import VariableLayout
-from wbc.qp.records import Equality, Inequality, Objective
+from wbc.qp.records import Equality, Inequality, Objective, array_replacements
 
 __all__ = ["Elimination", "QpAssembler", "QpProblem", "Residuals", "index_run"]
 
@@ -76,11 +76,13 @@ class QpProblem:
         lb: variable lower bound (n,), ``-inf`` where free.
         ub: variable upper bound (n,), ``+inf`` where free.
 
-    A problem made by :meth:`zeros` keeps its rows in one stack, :math:`K = [A; C; I]` with
-    the sides :math:`[b; l; lb]` and :math:`[b; u; ub]` (A, C, b, l, u, lb, ub are views of
+    A problem made by :meth:`zeros` keeps its rows in one stack, :math:`K = [I; C; A]` with
+    the sides :math:`[lb; l; b]` and :math:`[ub; u; b]` (A, C, b, l, u, lb, ub are views of
     them), so that the checks a solver backend runs every tick (:meth:`primal_residual`,
-    :meth:`zero_rows`, :meth:`trivial_infeasibility`) take one NumPy call where they would
-    take three; a problem built from separate arrays gives the same answers.
+    :meth:`screen`) take one NumPy call where they would take three; a problem built from
+    separate arrays gives the same answers. The order is DAQP's (the simple bounds first, then
+    the general rows): its backend (:class:`~wbc.qp.backends.DaqpBackend`) reads the rows and
+    sides where they are.
     """
 
     H: np.ndarray
@@ -104,22 +106,22 @@ class QpProblem:
         """
         if n <= 0 or n_eq < 0 or n_ineq < 0:
             raise WbcError(f"invalid QP size n={n}, n_eq={n_eq}, n_ineq={n_ineq}")
-        m = n_eq + n_ineq
-        K = np.zeros((m + n, n))  # (me + mi + n, n): [A; C; I]
-        K[m:] = np.eye(n)
-        lower = np.full(m + n, -np.inf)  # [b; l; lb]
-        upper = np.full(m + n, np.inf)  # [b; u; ub]
-        lower[:n_eq] = upper[:n_eq] = 0.0
+        k = n + n_ineq  # the simple bounds and the inequality rows
+        K = np.zeros((k + n_eq, n))  # (n + mi + me, n): [I; C; A]
+        K[:n] = np.eye(n)
+        lower = np.full(k + n_eq, -np.inf)  # [lb; l; b]
+        upper = np.full(k + n_eq, np.inf)  # [ub; u; b]
+        lower[k:] = upper[k:] = 0.0
         problem = cls(
             H=np.zeros((n, n)),
             g=np.zeros(n),
-            A=K[:n_eq],
-            b=lower[:n_eq],
-            C=K[n_eq:m],
-            l=lower[n_eq:m],
-            u=upper[n_eq:m],
-            lb=lower[m:],
-            ub=upper[m:],
+            A=K[k:],
+            b=lower[k:],
+            C=K[n:k],
+            l=lower[n:k],
+            u=upper[n:k],
+            lb=lower[:n],
+            ub=upper[:n],
         )
         problem._stack = _Stack(K, lower, upper, problem)
         return problem
@@ -183,11 +185,13 @@ class QpProblem:
             return max(
                 self.equality_violation(x), self.inequality_violation(x), self.bound_violation(x)
             )
-        # [Ax; Cx; x] against [b; l; lb] and [b; u; ub]: |Ax - b| = max(b - Ax, Ax - b)
-        y = stack.K @ x
+        # [x; Cx; Ax] against [lb; l; b] and [ub; u; b]: |Ax - b| = max(b - Ax, Ax - b)
+        y = np.dot(stack.K, x, out=stack.y)
         upper = stack.upper
-        upper[: self.b.shape[0]] = self.b
-        return float(np.maximum(stack.lower - y, y - upper).max(initial=0.0))
+        np.copyto(stack.upper_b, self.b)
+        below = np.subtract(stack.lower, y, out=stack.below)
+        np.maximum(below, np.subtract(y, upper, out=stack.above), out=below)
+        return max(float(below.max()), 0.0)  # NaN stays NaN
 
     def copy(self) -> QpProblem:
         """A deep copy (own arrays), e.g. to record a tick's problem."""
@@ -208,9 +212,39 @@ class QpProblem:
         stack = self._stacked()
         if stack is None:
             return ~self.A.any(axis=1), ~self.C.any(axis=1)
-        me = self.b.shape[0]
-        zero = ~stack.rows.any(axis=1)
-        return zero[:me], zero[me:]
+        mi = self.l.shape[0]
+        zero = ~stack.rows.any(axis=1)  # [C; A]
+        return zero[mi:], zero[:mi]
+
+    def screen(self, tol: float) -> tuple[np.ndarray | None, np.ndarray | None, str | None]:
+        """:meth:`zero_rows` and :meth:`trivial_infeasibility` together, as a backend needs them
+        before each solve.
+
+        Args:
+            tol: accepted violation of a zero row [units of the row].
+
+        Returns:
+            ``(zero_eq, zero_in, reason)``: the masks of :meth:`zero_rows`, both None when no
+            row is all-zero (the common case, found with one reduction over the rows of a
+            :meth:`zeros` problem), and :meth:`trivial_infeasibility`'s reason or None.
+        """
+        stack = self._stacked()
+        if stack is None:
+            zero_eq, zero_in = self.zero_rows()
+        else:
+            # a row is zero iff the sum of its |entries| is (no cancellation; NaN is nonzero)
+            sums = np.dot(np.abs(stack.rows, out=stack.abs_rows), stack.ones, out=stack.sums)
+            flags, k = stack.flags, sums.shape[0]  # [zero rows C, A; crossed lb > ub, l > u]
+            np.equal(sums, 0.0, out=flags[:k])
+            np.greater(stack.lower_lu, stack.upper_lu, out=flags[k:])
+            if not np.count_nonzero(flags):
+                return None, None, None
+            mi = self.l.shape[0]
+            zero_eq, zero_in = flags[mi:k].copy(), flags[:mi].copy()
+        reason = self.trivial_infeasibility(tol, zero_eq, zero_in)
+        if not (np.count_nonzero(zero_eq) or np.count_nonzero(zero_in)):
+            return None, None, reason
+        return zero_eq, zero_in, reason
 
     def trivial_infeasibility(
         self,
@@ -235,12 +269,12 @@ class QpProblem:
         if zero_eq is None or zero_in is None:
             zero_eq, zero_in = self.zero_rows()
         stack = self._stacked()
-        if stack is not None:  # one test each for the crossed sides and the zero rows
-            me = self.b.shape[0]
-            if not np.count_nonzero(stack.lower[me:] > stack.upper[me:]) and not (
-                np.count_nonzero(zero_eq) + np.count_nonzero(zero_in)
-            ):
-                return None
+        if (  # one test each for the crossed sides and the zero rows
+            stack is not None
+            and not np.count_nonzero(stack.lower_lu > stack.upper_lu)
+            and not (np.count_nonzero(zero_eq) + np.count_nonzero(zero_in))
+        ):
+            return None
         # np.count_nonzero rather than ndarray.any: 0.5 µs instead of 1.7 µs a call here.
         if np.count_nonzero(zero_eq):
             bad = zero_eq & (np.abs(self.b) > tol)
@@ -279,10 +313,22 @@ class _Stack:
     def __init__(
         self, K: np.ndarray, lower: np.ndarray, upper: np.ndarray, problem: QpProblem
     ) -> None:
-        self.K, self.lower, self.upper = K, lower, upper  # [A; C; I], [b; l; lb], [b; u; ub]
-        self.rows = K[: problem.A.shape[0] + problem.C.shape[0]]  # [A; C]
+        self.K, self.lower, self.upper = K, lower, upper  # [I; C; A], [lb; l; b], [ub; u; b]
         p = problem
+        n, k = p.g.shape[0], p.g.shape[0] + p.C.shape[0]
+        self.rows = K[n:]  # [C; A]
+        self.lower_lu, self.upper_lu = lower[:k], upper[:k]  # the sides that can cross
+        self.upper_b = upper[k:]  # b's copy in upper (b itself is the view of lower)
         self.views = (p.A, p.b, p.C, p.l, p.u, p.lb, p.ub)
+        # work arrays of the checks, so that a tick's checks allocate nothing
+        m = K.shape[0]
+        self.y = np.empty(m)  # K x
+        self.below = np.empty(m)  # lower - K x
+        self.above = np.empty(m)  # K x - upper
+        self.abs_rows = np.empty_like(self.rows)  # |[C; A]|
+        self.ones = np.ones(n)
+        self.sums = np.empty(m - n)  # |[C; A]| 1
+        self.flags = np.empty(m - n + k, dtype=bool)  # [zero rows; crossed sides]
 
 
 @dataclass(frozen=True)
@@ -412,6 +458,7 @@ class QpAssembler:
         self._A_bar_T = self._A_bar.T  # the view np.dot reads for H = A_bar^T A_bar (syrk)
         self._b_bar = np.zeros(n_obj)
         self._sqrt_w = np.zeros(n_obj)
+        self._negative = np.zeros(n_obj, dtype=bool)  # the weights' check
         self._sqrt_w_col = self._sqrt_w[:, None]  # (n_obj, 1) view
         self._diag = np.einsum("ii->i", self.problem.H)  # writable view of diag(H)
         self._obj_views: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
@@ -423,6 +470,7 @@ class QpAssembler:
             self._eq_views.append(self._adopt_equality(k))
         for k in range(len(self.inequalities)):
             self._ineq_views.append(self._adopt_inequality(k))
+        self._replacements_seen = array_replacements()  # every record adopted
         self._levels: tuple[tuple[int, ...], list[tuple[int, np.ndarray]]] | None = None
         self._obj_nonempty = [k for k, o in enumerate(self.objectives) if o.rows > 0]
         self._obj_starts = np.array(
@@ -456,7 +504,11 @@ class QpAssembler:
         return C, l, u
 
     def _readopt(self) -> None:
-        """Adopt again every record array replaced since the last call (~1 µs when none was)."""
+        """Adopt again every record array replaced since the last call: one comparison when no
+        record array was assigned anywhere since (:func:`~wbc.qp.records.array_replacements`),
+        else a look at each record."""
+        if array_replacements() == self._replacements_seen:
+            return
         views = self._obj_views
         for k, obj in enumerate(self.objectives):
             A, b, w = views[k]
@@ -472,6 +524,7 @@ class QpAssembler:
             C, l, u = ineq_views[k]  # noqa: E741
             if ineq.C is not C or ineq.l is not l or ineq.u is not u:
                 ineq_views[k] = self._adopt_inequality(k)
+        self._replacements_seen = array_replacements()
 
     @property
     def n(self) -> int:
@@ -520,7 +573,7 @@ class QpAssembler:
         self._readopt()
         sqrt_w = self._sqrt_w
         if sqrt_w.size:
-            if self._w_obj.min() < 0.0:
+            if np.count_nonzero(np.less(self._w_obj, 0.0, out=self._negative)):
                 self._raise_negative_weight()
             np.sqrt(self._w_obj, out=sqrt_w)
             np.multiply(self._A_obj, self._sqrt_w_col, out=self._A_bar)

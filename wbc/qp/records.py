@@ -11,6 +11,10 @@ their arrays (allocated once, filled in place each tick) and keep their row coun
 
 A row that does not apply this tick (an unloaded foot) is *relaxed*, not removed: an objective or
 equality row is zeroed (0 = 0), an inequality row gets :math:`l = -\\infty, u = +\\infty`.
+
+Every assignment of a record's array attribute (``record.A = ...``, not ``record.A[...] = ...``)
+counts in :func:`array_replacements`, so that an assembler holding views of the records' arrays
+notices a replaced one with one comparison instead of a look at every record.
 """
 
 from __future__ import annotations
@@ -19,11 +23,30 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Equality", "Inequality", "Objective"]
+__all__ = ["Equality", "Inequality", "Objective", "array_replacements"]
+
+_ARRAY_FIELDS = frozenset({"A", "b", "weight", "C", "l", "u"})
+
+
+class _Record:
+    """Counts the assignments of the records' array attributes (all records together)."""
+
+    replacements = 0
+
+    def __setattr__(self, name: str, value: object) -> None:
+        object.__setattr__(self, name, value)
+        if name in _ARRAY_FIELDS:
+            _Record.replacements += 1
+
+
+def array_replacements() -> int:
+    """How many times an array attribute of a record has been assigned so far (any record,
+    construction included): unchanged since a previous call means no array was replaced."""
+    return _Record.replacements
 
 
 @dataclass(eq=False)
-class Objective:
+class Objective(_Record):
     """Weighted residual :math:`A x - b` (m rows).
 
     Attributes:
@@ -61,7 +84,7 @@ class Objective:
 
 
 @dataclass(eq=False)
-class Equality:
+class Equality(_Record):
     """:math:`A x = b` (m rows)."""
 
     name: str
@@ -82,7 +105,7 @@ class Equality:
 
 
 @dataclass(eq=False)
-class Inequality:
+class Inequality(_Record):
     """:math:`l \\le C x \\le u` (m rows)."""
 
     name: str

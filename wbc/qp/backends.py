@@ -322,8 +322,8 @@ class QpBackend(ABC):
         dual: float | None = None
         if x is not None and has_x:
             g = problem.g
-            Hx = np.dot(problem.H, x, out=self._Hx)
-            objective = 0.5 * float(x @ Hx) + float(g @ x)
+            Hx = problem.H.dot(x, out=self._Hx)
+            objective = 0.5 * float(x.dot(Hx)) + float(g.dot(x))
             primal = problem.primal_residual(x)
             force = self._multiplier_force(problem, a)
             if force is not None:
@@ -336,7 +336,7 @@ class QpBackend(ABC):
             if found and not primal <= self.accept_primal_tol:
                 found = False
                 status = f"{status}, but primal residual {primal:.3g} > {self.accept_primal_tol:g}"
-            elif found and dual is not None:
+            elif found and dual is not None and not dual <= self.accept_dual_tol:
                 rejection = self._dual_rejection(dual, Hx, g)
                 if rejection is not None:
                     found = False
@@ -370,9 +370,8 @@ class QpBackend(ABC):
         return force
 
     def _dual_rejection(self, dual: float, Hx: np.ndarray, g: np.ndarray) -> str | None:
-        """Why a dual residual is too large (relative to the cost's scale), or None."""
-        if dual <= self.accept_dual_tol:  # the scale is >= 1: no need to compute it
-            return None
+        """Why a dual residual above ``accept_dual_tol`` is too large relative to the cost's
+        scale (>= 1), or None."""
         scale = max(1.0, float(np.abs(Hx).max()), float(np.abs(g).max()))
         if dual <= self.accept_dual_tol * scale:
             return None
@@ -758,9 +757,9 @@ class DaqpBackend(QpBackend):
         the problem's stack, or two with this backend's copy of the rows."""
         stack = problem._stacked()
         if stack is not None:
-            return np.dot(a.raw, stack.K, out=self._force)
+            return a.raw.dot(stack.K, out=self._force)
         n = self.n
-        force = np.dot(a.raw[n:], self._G, out=self._force)
+        force = a.raw[n:].dot(self._G, out=self._force)
         force += a.raw[:n]
         return force
 

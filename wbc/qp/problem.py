@@ -186,7 +186,7 @@ class QpProblem:
                 self.equality_violation(x), self.inequality_violation(x), self.bound_violation(x)
             )
         # [x; Cx; Ax] against [lb; l; b] and [ub; u; b]: |Ax - b| = max(b - Ax, Ax - b)
-        y = np.dot(stack.K, x, out=stack.y)
+        y = stack.K.dot(x, out=stack.y)
         upper = stack.upper
         np.copyto(stack.upper_b, self.b)
         below = np.subtract(stack.lower, y, out=stack.below)
@@ -233,7 +233,7 @@ class QpProblem:
             zero_eq, zero_in = self.zero_rows()
         else:
             # a row is zero iff the sum of its |entries| is (no cancellation; NaN is nonzero)
-            sums = np.dot(np.abs(stack.rows, out=stack.abs_rows), stack.ones, out=stack.sums)
+            sums = np.abs(stack.rows, out=stack.abs_rows).dot(stack.ones, out=stack.sums)
             flags, k = stack.flags, sums.shape[0]  # [zero rows C, A; crossed lb > ub, l > u]
             np.equal(sums, 0.0, out=flags[:k])
             np.greater(stack.lower_lu, stack.upper_lu, out=flags[k:])
@@ -606,8 +606,8 @@ class QpAssembler:
         self.refresh()
         p = self.problem
         if self._sqrt_w.size:
-            np.dot(self._A_bar_T, self._A_bar, out=p.H)
-            np.dot(self._A_bar_T, self._b_bar, out=p.g)
+            self._A_bar_T.dot(self._A_bar, out=p.H)
+            self._A_bar_T.dot(self._b_bar, out=p.g)
             np.negative(p.g, out=p.g)
         else:
             p.H.fill(0.0)
@@ -840,12 +840,12 @@ class Elimination:
         # objective
         AT = self._AT
         if AT.size:
-            np.dot(A_bar, T, out=AT)
-            np.dot(self._AT_T, AT, out=p.H)
+            A_bar.dot(T, out=AT)
+            self._AT_T.dot(AT, out=p.H)
             r = self._r_obj
-            np.dot(A_bar, t, out=r)
+            A_bar.dot(t, out=r)
             np.subtract(b_bar, r, out=r)
-            np.dot(self._AT_T, r, out=p.g)
+            self._AT_T.dot(r, out=p.g)
             np.negative(p.g, out=p.g)
         else:
             p.H.fill(0.0)
@@ -864,16 +864,16 @@ class Elimination:
             p.u[:mi] = u
         else:
             if p.n_eq:
-                np.dot(A_eq, T, out=self._AeqT)
+                A_eq.dot(T, out=self._AeqT)
                 np.take(self._AeqT, self.other_rows, axis=0, out=p.A)
                 r_eq = self._r_eq
-                np.dot(A_eq, t, out=r_eq)
+                A_eq.dot(t, out=r_eq)
                 np.subtract(b_eq, r_eq, out=r_eq)
                 np.take(r_eq, self.other_rows, out=p.b)
             if mi:
-                np.dot(C, T, out=p.C[:mi])
+                C.dot(T, out=p.C[:mi])
                 Ct = self._Ct
-                np.dot(C, t, out=Ct)
+                C.dot(t, out=Ct)
                 np.subtract(l, Ct, out=p.l[:mi])
                 np.subtract(u, Ct, out=p.u[:mi])
         # the eliminated variables' bounds as rows

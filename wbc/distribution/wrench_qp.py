@@ -150,13 +150,12 @@ class WrenchQp:
         self._x = np.zeros(n)  # the last accepted solution
         self.backend = self._make_backend()
         # The transport block G_i of a stance foot: I on the diagonal (written at touchdown),
-        # [o_i - c]x below it (each tick). Entries of the skew block, (row, col) in G_i:
-        self._skew = (np.array([3, 3, 4, 4, 5, 5]), np.array([1, 2, 0, 2, 0, 1]))
-        self._skew_of = np.array([2, 1, 2, 0, 1, 0])  # r's entry of each
-        self._skew_sign = np.array([-1.0, 1.0, 1.0, -1.0, -1.0, 1.0])
+        # [o_i - c]x below it (each tick).
+        self._blocks = [self.layout.wrench(i) for i in range(n_feet)]
         self._in_total = [False] * n_feet  # whose G_i is in the wrench rows now
-        self._r = np.zeros(3)
         self._reg_forces = self.reg.b.reshape(n_feet, 6)[:, :3]  # (n_feet, 3) view
+        # the entries f_z0, f_z1 of the alpha row
+        self._fz = [block.start + 2 for block in self._blocks]
 
     def _make_backend(self) -> QpBackend:
         problem = self.assembler.problem
@@ -192,31 +191,32 @@ class WrenchQp:
         com = model.com
         update_cones(self.cones, self.cone, model, balance, contacts)
         A = self.wrench.A
-        rows, cols = self._skew
-        r = self._r
-        for i, on in enumerate(contacts.stance):
-            block = self.layout.wrench(i)
+        stance = contacts.stance
+        for i, on in enumerate(stance):
+            block = self._blocks[i]
             if on:
                 G = A[:, block]  # (6, 6) view
                 if not self._in_total[i]:
                     G[:] = np.eye(6)
                     self._in_total[i] = True
-                np.subtract(model.sole_placements_world[i].translation, com, out=r)
-                G[rows, cols] = r[self._skew_of] * self._skew_sign  # [o_i - c]x
+                rx, ry, rz = (model.sole_placements_world[i].translation - com).tolist()
+                G[3, 1], G[3, 2], G[4, 0] = -rz, ry, rz  # [o_i - c]x
+                G[4, 2], G[5, 0], G[5, 1] = -rx, -ry, rx
             elif self._in_total[i]:  # out of the total: the regularisation holds it at 0
                 A[:, block] = 0.0
                 self._in_total[i] = False
         w_act = balance.w_act
         self.wrench.b[:] = w_act
-        alpha = np.where(contacts.stance, balance.alpha, 0.0)
+        alpha = np.where(stance, balance.alpha, 0.0)
         np.multiply(alpha[:, None], w_act[None, :3], out=self._reg_forces)
-        row = self.alpha.A[0]
-        row[:] = 0.0
-        if all(contacts.stance):
+        row = self.alpha.A[0]  # zero but at f_z0, f_z1
+        fz0, fz1 = self._fz
+        if all(stance):
             # f_z0 - α0 (f_z0 + f_z1) = (1 - α0) f_z0 - α0 f_z1
             a0 = float(alpha[0])
-            row[self.layout.wrench(0).start + 2] = 1.0 - a0
-            row[self.layout.wrench(1).start + 2] = -a0
+            row[fz0], row[fz1] = 1.0 - a0, -a0
+        else:
+            row[fz0] = row[fz1] = 0.0
         t1 = time.perf_counter()
         problem = self.assembler.assemble()
         t2 = time.perf_counter()
@@ -239,8 +239,9 @@ class WrenchQp:
         if torque_map is None or torque_map.model is not model:
             torque_map = self._torque_map = ContactTorqueMap(model, len(contacts.stance))
         tau, _ = torque_map.solve(contacts.stance, wrenches, accelerations)
-        clipped = np.clip(tau, -self.limits, self.limits)
-        if np.any(clipped != tau):
+        limits = self.limits
+        clipped = np.minimum(np.maximum(tau, -limits), limits)
+        if np.count_nonzero(clipped != tau):
             self.clipped_ticks += 1
         applied = vertical_shares(wrenches, alpha)
         t4 = time.perf_counter()

@@ -41,13 +41,14 @@ What each backend keeps between ticks:
   :attr:`OsqpBackend.rebuilds`; e.g. at a first touchdown, when a foot's rows relaxed at the
   first tick are filled); ``sparsity="dense"`` takes every entry of the upper triangle of H and
   of :math:`[A; C]` and never rebuilds, at the price of a dense factorisation.
-- ``daqp``: DAQP's own call ``daqp.solve(H, f, [C; A], bupper, blower, sense)`` on arrays
-  allocated once (DAQP's simple bounds for :math:`lb \\le x \\le ub`, sense 5 for the equality
-  rows); the warm start is the working set of the last accepted solution (the constraints with
-  a nonzero multiplier, at their upper or lower side), passed as DAQP's sense flags. DAQP
-  refactors H at every call, which it must since H changes each tick; its ``Model`` workspace
-  was slower here (:class:`DaqpBackend`). Infinite sides are passed as ``±1e30`` (DAQP's
-  infinity).
+- ``daqp``: DAQP's own call ``daqp.solve(H, f, [C; A], bupper, blower, sense)`` (DAQP's simple
+  bounds for :math:`lb \\le x \\le ub`, sense 5 for the equality rows) on the rows of the
+  problem's own stack (a :meth:`~wbc.qp.problem.QpProblem.zeros` problem keeps them in DAQP's
+  order: no copy) and on sides and flags allocated once; the warm start is the working set of
+  the last accepted solution (the constraints with a nonzero multiplier, at their upper or
+  lower side), passed as DAQP's sense flags. DAQP refactors H at every call, which it must
+  since H changes each tick; its ``Model`` workspace was slower here (:class:`DaqpBackend`).
+  Infinite sides are passed as ``±1e30`` (DAQP's infinity).
 - any other installed qpsolvers name (``quadprog``, ...): stateless, through
   :func:`~wbc.qp.solve.solve_qp` with the last solution as ``initvals`` (ignored by quadprog).
 
@@ -72,14 +73,16 @@ apply (ProxQP 10000, OSQP 20000 here, DAQP 10000).
 
 Acceptance, the same for every backend (qpbenchmark's rule: "solved" *and* residuals):
 
-1. before any solver runs, :meth:`~wbc.qp.problem.QpProblem.trivial_infeasibility` (crossed
-   sides or bounds, a relaxed zero row that cannot hold) gives ``found=False`` with the reason;
+1. before any solver runs, :meth:`~wbc.qp.problem.QpProblem.screen` (its
+   :meth:`~wbc.qp.problem.QpProblem.trivial_infeasibility`: crossed sides or bounds, a relaxed
+   zero row that cannot hold) gives ``found=False`` with the reason;
 2. a solution is found only when the solver reports success, x is finite, the primal residual
    recomputed on the problem is at most ``accept_primal_tol`` (absolute, like ``solve_qp``'s
    ``primal_tol``) and, where the solver returns multipliers (all but some fallbacks), the dual
    residual :math:`\\lVert H x + g + A^T y + C^T z + z_{box} \\rVert_\\infty` is at most
    ``accept_dual_tol`` :math:`\\cdot \\max(1, \\lVert H x \\rVert_\\infty,
    \\lVert g \\rVert_\\infty)` (relative, so that it does not depend on the cost's units).
+   The residuals are computed on work arrays allocated once: a few NumPy calls a solve.
 
 Relaxed rows: an all-zero row that holds is handed to the solver as a free row (infinite sides,
 and no equality flag for DAQP), so that it can never enter a working set, e.g. through a warm
@@ -93,6 +96,7 @@ feasible problem.
 from __future__ import annotations
 
 import inspect
+import math
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
@@ -317,13 +321,17 @@ class QpBackend(ABC):
         """The :class:`Solution` of an attempt, "solved" accepted only with residuals in bounds."""
         x = a.x
         n = self.n
-        has_x = x is not None and x.shape == (n,) and np.count_nonzero(np.isfinite(x)) == n
         status = a.status
         dual: float | None = None
-        if x is not None and has_x:
+        has_x = False
+        if x is not None and x.shape == (n,):
             g = problem.g
             Hx = problem.H.dot(x, out=self._Hx)
             objective = 0.5 * float(x.dot(Hx)) + float(g.dot(x))
+            # A finite objective needs a finite x (an inf or NaN entry makes every entry of
+            # H x, so x^T H x, inf or NaN): the entries are looked at only when it is not.
+            has_x = math.isfinite(objective) or np.count_nonzero(np.isfinite(x)) == n
+        if x is not None and has_x:
             primal = problem.primal_residual(x)
             force = self._multiplier_force(problem, a)
             if force is not None:
@@ -637,7 +645,13 @@ class DaqpBackend(QpBackend):
     measured), and the factorisation must be redone every tick anyway since H changes.
 
     Constraint order in DAQP's arrays: the n simple bounds, the inequality rows C, the equality
-    rows A; the multipliers come back in that order.
+    rows A; the multipliers come back in that order, that of the problem's stack
+    :math:`K = [I; C; A]`, so that :math:`A^T y + C^T z + z_{box} = K^T \\lambda` is one product.
+    The rows are the problem's own (a problem built from separate arrays is copied into this
+    backend's); its sides are clipped to ``±1e30`` into arrays of this backend, where the relaxed
+    rows are freed. The call itself converts nothing (float64 C-contiguous arrays, ``np.intc``
+    flags) and its wrapper costs well under 1 µs: nearly all of it is DAQP's setup (Cholesky
+    factorisation, the equality rows' reduction), then a few active-set iterations.
 
     Args:
         problem: gives the shape.

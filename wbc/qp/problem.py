@@ -61,6 +61,10 @@ def _row_ranges(rows: Sequence[int]) -> list[slice]:
     return out
 
 
+#: The fields a :meth:`QpProblem.zeros` problem holds as views of its row stack.
+_STACKED_FIELDS = frozenset({"A", "b", "C", "l", "u", "lb", "ub"})
+
+
 @dataclass(eq=False)
 class QpProblem:
     """A dense QP in standard form; every array is allocated once and filled in place.
@@ -98,6 +102,11 @@ class QpProblem:
     def __post_init__(self) -> None:
         self._stack: _Stack | None = None
 
+    def __setattr__(self, name: str, value: object) -> None:
+        object.__setattr__(self, name, value)
+        if name in _STACKED_FIELDS:  # a field replaced: no longer a view of the stack
+            object.__setattr__(self, "_stack", None)
+
     @classmethod
     def zeros(cls, n: int, n_eq: int = 0, n_ineq: int = 0) -> QpProblem:
         """A problem of n variables, ``n_eq`` equality and ``n_ineq`` inequality rows.
@@ -127,22 +136,8 @@ class QpProblem:
         return problem
 
     def _stacked(self) -> _Stack | None:
-        """The row stack, if every field is still its view (fields may be reassigned)."""
-        stack = self._stack
-        if stack is None:
-            return None
-        A, b, C, l, u, lb, ub = stack.views  # noqa: E741
-        if (
-            self.A is A
-            and self.b is b
-            and self.C is C
-            and self.l is l
-            and self.u is u
-            and self.lb is lb
-            and self.ub is ub
-        ):
-            return stack
-        return None
+        """The row stack of a :meth:`zeros` problem, None once a field of it was reassigned."""
+        return self._stack
 
     @property
     def n(self) -> int:
@@ -308,7 +303,8 @@ class QpProblem:
 
 
 class _Stack:
-    """A :meth:`QpProblem.zeros` problem's rows in one array, and the views its fields are."""
+    """A :meth:`QpProblem.zeros` problem's rows and sides in one array each, with the work arrays
+    of its checks."""
 
     def __init__(
         self, K: np.ndarray, lower: np.ndarray, upper: np.ndarray, problem: QpProblem
@@ -319,7 +315,6 @@ class _Stack:
         self.rows = K[n:]  # [C; A]
         self.lower_lu, self.upper_lu = lower[:k], upper[:k]  # the sides that can cross
         self.upper_b = upper[k:]  # b's copy in upper (b itself is the view of lower)
-        self.views = (p.A, p.b, p.C, p.l, p.u, p.lb, p.ub)
         # work arrays of the checks, so that a tick's checks allocate nothing
         m = K.shape[0]
         self.y = np.empty(m)  # K x

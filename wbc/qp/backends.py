@@ -228,6 +228,7 @@ class QpBackend(ABC):
         self.cold_retries = 0
         self._warm = False  # the solver holds an accepted solution to start from
         self._last: _Attempt | None = None  # the last accepted attempt
+        self._shaped: object = None  # the stack of the last problem whose shapes were checked
         n = self.n  # work arrays of the residual checks
         self._Hx, self._r, self._force = np.empty(n), np.empty(n), np.empty(n)
 
@@ -262,7 +263,10 @@ class QpBackend(ABC):
             InfeasibleProblem: no solution and ``raise_on_failure``.
         """
         t0 = time.perf_counter()
-        self._check_shape(problem)
+        stack = problem._stacked()
+        if stack is None or stack is not self._shaped:  # a stacked problem keeps its shapes
+            self._check_shape(problem)
+            self._shaped = stack
         zero_eq, zero_in, reason = problem.screen(self.accept_primal_tol)
         if reason is not None:
             solution = _no_solution(problem, self.solver, f"infeasible: {reason}")

@@ -61,8 +61,9 @@ def _row_ranges(rows: Sequence[int]) -> list[slice]:
     return out
 
 
-#: The fields a :meth:`QpProblem.zeros` problem holds as views of its row stack.
-_STACKED_FIELDS = frozenset({"A", "b", "C", "l", "u", "lb", "ub"})
+#: The fields of a :meth:`QpProblem.zeros` problem (all but H and g are views of its row
+#: stack): reassigning any of them drops the stack (its shapes are no longer known either).
+_STACKED_FIELDS = frozenset({"H", "g", "A", "b", "C", "l", "u", "lb", "ub"})
 
 
 @dataclass(eq=False)
@@ -136,7 +137,8 @@ class QpProblem:
         return problem
 
     def _stacked(self) -> _Stack | None:
-        """The row stack of a :meth:`zeros` problem, None once a field of it was reassigned."""
+        """The row stack of a :meth:`zeros` problem, None once a field was reassigned (while it
+        is there, every field is the array :meth:`zeros` made, of the same shape)."""
         return self._stack
 
     @property

@@ -132,7 +132,6 @@ PERSISTENT_SOLVERS = ("daqp", "osqp", "proxqp")
 _DAQP_INF = 1e30  # DAQP's infinity
 _DAQP_EQUALITY = 5  # sense flags: ACTIVE (1) | IMMUTABLE (4)
 _DAQP_ACTIVE, _DAQP_LOWER = 1, 2
-_DAQP_ACTIVE_LOWER = np.intc(_DAQP_ACTIVE | _DAQP_LOWER)
 _DAQP_EXIT = {
     2: "soft optimal",
     1: "solved",
@@ -691,10 +690,6 @@ class DaqpBackend(QpBackend):
         self._sense = np.zeros(m, dtype=np.intc)
         self._sense[n + mi :] = _DAQP_EQUALITY
         self._eq_freed = False  # some equality rows' flags were cleared (relaxed rows)
-        # the warm start's work arrays, on the mutable rows (the bounds, then C)
-        self._at_upper = np.empty(n + mi, dtype=bool)
-        self._at_lower = np.empty(n + mi, dtype=bool)
-        self._finite = np.empty(n + mi, dtype=bool)
         self._status = {flag: f"{text} (exitflag {flag})" for flag, text in _DAQP_EXIT.items()}
 
     def _daqp_rows(self, problem: QpProblem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -735,20 +730,19 @@ class DaqpBackend(QpBackend):
             sense[n + mi :][zero_eq] = 0
             self._eq_freed = True
         mutable = sense[: n + mi]
+        mutable.fill(0)
         if warm and self._last is not None:
             # The last accepted working set: rows with a nonzero multiplier, at the side it
-            # pushes against, if that side is still finite (not a row relaxed since):
-            # ACTIVE (1) at the upper side, ACTIVE | LOWER (3) at the lower one.
-            lam = self._last.raw[: n + mi]  # the mutable rows' multipliers
-            at_upper, at_lower, finite = self._at_upper, self._at_lower, self._finite
-            np.greater(lam, 0.0, out=at_upper)
-            at_upper &= np.less(bu[: n + mi], _DAQP_INF, out=finite)
-            np.less(lam, 0.0, out=at_lower)
-            at_lower &= np.greater(bl[: n + mi], -_DAQP_INF, out=finite)
-            np.multiply(at_lower, _DAQP_ACTIVE_LOWER, out=mutable)
-            np.add(mutable, at_upper, out=mutable)  # + ACTIVE (True = 1)
-        else:
-            mutable.fill(0)
+            # pushes against, if that side is still finite (not a row relaxed since). A loop
+            # over those few rows (at most n; 0-9 on the controller's QPs) costs less than the
+            # six whole-array NumPy calls of the same test.
+            lam = self._last.raw
+            for i in np.flatnonzero(lam[: n + mi]).tolist():
+                if lam[i] > 0.0:
+                    if bu[i] < _DAQP_INF:
+                        mutable[i] = _DAQP_ACTIVE
+                elif lam[i] < 0.0 and bl[i] > -_DAQP_INF:
+                    mutable[i] = _DAQP_ACTIVE | _DAQP_LOWER
         H, g = np.ascontiguousarray(p.H), np.ascontiguousarray(p.g)  # DAQP reads raw memory
         t1 = time.perf_counter()
         x, _, exitflag, info = daqp.solve(H, g, G, bu, bl, sense, **self._settings)

@@ -652,9 +652,11 @@ class DaqpBackend(QpBackend):
     :math:`K = [I; C; A]`, so that :math:`A^T y + C^T z + z_{box} = K^T \\lambda` is one product.
     The rows are the problem's own (a problem built from separate arrays is copied into this
     backend's); its sides are clipped to ``±1e30`` into arrays of this backend, where the relaxed
-    rows are freed. The call itself converts nothing (float64 C-contiguous arrays, ``np.intc``
-    flags) and its wrapper costs well under 1 µs: nearly all of it is DAQP's setup (Cholesky
-    factorisation, the equality rows' reduction), then a few active-set iterations.
+    rows are freed. The call converts and copies nothing (float64 C-contiguous arrays,
+    ``np.intc`` flags); of its ~30 µs on the whole-body QP (42 variables, 1 iteration from the
+    warm start; DAQP 0.11, measured) DAQP's setup (Cholesky factorisation, the equality rows'
+    reduction) takes ~25, its Python wrapper 3-5 (the settings, the result arrays, the
+    workspace's allocation), which a call through its C symbols would save only in part.
 
     Args:
         problem: gives the shape.

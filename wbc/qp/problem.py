@@ -222,8 +222,9 @@ class QpProblem:
 
         Returns:
             ``(zero_eq, zero_in, reason)``: the masks of :meth:`zero_rows`, both None when no
-            row is all-zero (the common case, found with one reduction over the rows of a
-            :meth:`zeros` problem), and :meth:`trivial_infeasibility`'s reason or None.
+            row is all-zero (the common case, found for a :meth:`zeros` problem with one
+            product of its rows' absolute values and one count), and
+            :meth:`trivial_infeasibility`'s reason or None.
         """
         stack = self._stacked()
         if stack is None:
@@ -452,7 +453,7 @@ class QpAssembler:
             self._u = np.full(n_ineq, np.inf)
         # Stacked, row-scaled objective: A_bar = sqrt(W) A, b_bar = sqrt(W) b.
         self._A_bar = np.zeros((n_obj, n))  # (n_obj, n)
-        self._A_bar_T = self._A_bar.T  # the view np.dot reads for H = A_bar^T A_bar (syrk)
+        self._A_bar_T = self._A_bar.T  # the view whose .dot gives H = A_bar^T A_bar (syrk)
         self._b_bar = np.zeros(n_obj)
         self._sqrt_w = np.zeros(n_obj)
         self._negative = np.zeros(n_obj, dtype=bool)  # the weights' check

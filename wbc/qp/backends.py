@@ -445,12 +445,16 @@ class ProxqpBackend(QpBackend):
         self._u = np.empty(self.n_ineq)
 
     def _attempt(
-        self, problem: QpProblem, zero_eq: np.ndarray, zero_in: np.ndarray, warm: bool
+        self,
+        problem: QpProblem,
+        zero_eq: np.ndarray | None,
+        zero_in: np.ndarray | None,
+        warm: bool,
     ) -> _Attempt:
         t0 = time.perf_counter()
         p, qp = problem, self._qp
         l, u = p.l, p.u  # noqa: E741
-        if np.count_nonzero(zero_in):  # relaxed rows: free
+        if zero_in is not None and np.count_nonzero(zero_in):  # relaxed rows: free
             l, u = self._l, self._u  # noqa: E741
             np.copyto(l, p.l)
             np.copyto(u, p.u)
@@ -575,7 +579,11 @@ class OsqpBackend(QpBackend):
         self._fresh = True
 
     def _attempt(
-        self, problem: QpProblem, zero_eq: np.ndarray, zero_in: np.ndarray, warm: bool
+        self,
+        problem: QpProblem,
+        zero_eq: np.ndarray | None,
+        zero_in: np.ndarray | None,
+        warm: bool,
     ) -> _Attempt:
         t0 = time.perf_counter()
         p, n, me, mi = problem, self.n, self.n_eq, self.n_ineq
@@ -588,10 +596,9 @@ class OsqpBackend(QpBackend):
         u[me : me + mi] = p.u
         l[me + mi :] = p.lb
         u[me + mi :] = p.ub
-        if np.count_nonzero(zero_eq):  # relaxed rows: free
+        if zero_eq is not None and zero_in is not None:  # relaxed rows: free
             l[:me][zero_eq] = -np.inf
             u[:me][zero_eq] = np.inf
-        if np.count_nonzero(zero_in):
             l[me : me + mi][zero_in] = -np.inf
             u[me : me + mi][zero_in] = np.inf
         H_flat, K_flat = p.H.ravel(), K.ravel()
@@ -820,7 +827,11 @@ class QpsolversBackend(QpBackend):
         self._uses_initvals = self.solver not in _IGNORES_INITVALS
 
     def _attempt(
-        self, problem: QpProblem, zero_eq: np.ndarray, zero_in: np.ndarray, warm: bool
+        self,
+        problem: QpProblem,
+        zero_eq: np.ndarray | None,
+        zero_in: np.ndarray | None,
+        warm: bool,
     ) -> _Attempt:
         last = self._last
         initvals = last.x if warm and self._uses_initvals and last is not None else None

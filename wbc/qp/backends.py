@@ -41,13 +41,14 @@ What each backend keeps between ticks:
   :attr:`OsqpBackend.rebuilds`; e.g. at a first touchdown, when a foot's rows relaxed at the
   first tick are filled); ``sparsity="dense"`` takes every entry of the upper triangle of H and
   of :math:`[A; C]` and never rebuilds, at the price of a dense factorisation.
-- ``daqp``: DAQP's own call ``daqp.solve(H, f, [C; A], bupper, blower, sense)`` on arrays
-  allocated once (DAQP's simple bounds for :math:`lb \\le x \\le ub`, sense 5 for the equality
-  rows); the warm start is the working set of the last accepted solution (the constraints with
-  a nonzero multiplier, at their upper or lower side), passed as DAQP's sense flags. DAQP
-  refactors H at every call, which it must since H changes each tick; its ``Model`` workspace
-  was slower here (:class:`DaqpBackend`). Infinite sides are passed as ``±1e30`` (DAQP's
-  infinity).
+- ``daqp``: DAQP's own call ``daqp.solve(H, f, [C; A], bupper, blower, sense)`` (DAQP's simple
+  bounds for :math:`lb \\le x \\le ub`, sense 5 for the equality rows) on the rows of the
+  problem's own stack (a :meth:`~wbc.qp.problem.QpProblem.zeros` problem keeps them in DAQP's
+  order: no copy) and on sides and flags allocated once; the warm start is the working set of
+  the last accepted solution (the constraints with a nonzero multiplier, at their upper or
+  lower side), passed as DAQP's sense flags. DAQP refactors H at every call, which it must
+  since H changes each tick; its ``Model`` workspace was slower here (:class:`DaqpBackend`).
+  Infinite sides are passed as ``±1e30`` (DAQP's infinity).
 - any other installed qpsolvers name (``quadprog``, ...): stateless, through
   :func:`~wbc.qp.solve.solve_qp` with the last solution as ``initvals`` (ignored by quadprog).
 
@@ -72,14 +73,16 @@ apply (ProxQP 10000, OSQP 20000 here, DAQP 10000).
 
 Acceptance, the same for every backend (qpbenchmark's rule: "solved" *and* residuals):
 
-1. before any solver runs, :meth:`~wbc.qp.problem.QpProblem.trivial_infeasibility` (crossed
-   sides or bounds, a relaxed zero row that cannot hold) gives ``found=False`` with the reason;
+1. before any solver runs, :meth:`~wbc.qp.problem.QpProblem.screen` (its
+   :meth:`~wbc.qp.problem.QpProblem.trivial_infeasibility`: crossed sides or bounds, a relaxed
+   zero row that cannot hold) gives ``found=False`` with the reason;
 2. a solution is found only when the solver reports success, x is finite, the primal residual
    recomputed on the problem is at most ``accept_primal_tol`` (absolute, like ``solve_qp``'s
    ``primal_tol``) and, where the solver returns multipliers (all but some fallbacks), the dual
    residual :math:`\\lVert H x + g + A^T y + C^T z + z_{box} \\rVert_\\infty` is at most
    ``accept_dual_tol`` :math:`\\cdot \\max(1, \\lVert H x \\rVert_\\infty,
    \\lVert g \\rVert_\\infty)` (relative, so that it does not depend on the cost's units).
+   The residuals are computed on work arrays allocated once: a few NumPy calls a solve.
 
 Relaxed rows: an all-zero row that holds is handed to the solver as a free row (infinite sides,
 and no equality flag for DAQP), so that it can never enter a working set, e.g. through a warm
@@ -93,6 +96,7 @@ feasible problem.
 from __future__ import annotations
 
 import inspect
+import math
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
@@ -223,6 +227,9 @@ class QpBackend(ABC):
         self.cold_retries = 0
         self._warm = False  # the solver holds an accepted solution to start from
         self._last: _Attempt | None = None  # the last accepted attempt
+        self._shaped: object = None  # the stack of the last problem whose shapes were checked
+        n = self.n  # work arrays of the residual checks
+        self._Hx, self._r, self._force = np.empty(n), np.empty(n), np.empty(n)
 
     @property
     def has_warm_start(self) -> bool:
@@ -255,9 +262,11 @@ class QpBackend(ABC):
             InfeasibleProblem: no solution and ``raise_on_failure``.
         """
         t0 = time.perf_counter()
-        self._check_shape(problem)
-        zero_eq, zero_in = problem.zero_rows()
-        reason = problem.trivial_infeasibility(self.accept_primal_tol, zero_eq, zero_in)
+        stack = problem._stacked()
+        if stack is None or stack is not self._shaped:  # a stacked problem keeps its shapes
+            self._check_shape(problem)
+            self._shaped = stack
+        zero_eq, zero_in, reason = problem.screen(self.accept_primal_tol)
         if reason is not None:
             solution = _no_solution(problem, self.solver, f"infeasible: {reason}")
             solution = replace(solution, build_time=time.perf_counter() - t0)
@@ -291,19 +300,19 @@ class QpBackend(ABC):
 
     @abstractmethod
     def _attempt(
-        self, problem: QpProblem, zero_eq: np.ndarray, zero_in: np.ndarray, warm: bool
+        self,
+        problem: QpProblem,
+        zero_eq: np.ndarray | None,
+        zero_in: np.ndarray | None,
+        warm: bool,
     ) -> _Attempt:
         """One solver call on ``problem``; ``zero_eq``/``zero_in`` mask its relaxed rows (they
-        hold: checked); ``warm``: start from :attr:`_last`."""
+        hold: checked), both None when it has none; ``warm``: start from :attr:`_last`."""
 
     def _check_shape(self, problem: QpProblem) -> None:
         n = self.n
-        if (
-            problem.H.shape != (n, n)
-            or problem.g.shape != (n,)
-            or problem.A.shape != (self.n_eq, n)
-            or problem.C.shape != (self.n_ineq, n)
-        ):
+        shapes = (problem.H.shape, problem.g.shape, problem.A.shape, problem.C.shape)
+        if shapes != ((n, n), (n,), (self.n_eq, n), (self.n_ineq, n)):
             raise SolverError(
                 f"{self.solver} backend for {n} variables, {self.n_eq} equality and "
                 f"{self.n_ineq} inequality rows got a problem with {problem.g.shape[0]} "
@@ -314,19 +323,23 @@ class QpBackend(ABC):
     def _check(self, problem: QpProblem, a: _Attempt, warm: bool, check_time: float) -> Solution:
         """The :class:`Solution` of an attempt, "solved" accepted only with residuals in bounds."""
         x = a.x
-        has_x = x is not None and x.shape == (self.n,) and np.isfinite(x).all()
+        n = self.n
         status = a.status
         dual: float | None = None
-        if x is not None and has_x:
+        has_x = False
+        if x is not None and x.shape == (n,):
             g = problem.g
-            Hx = problem.H @ x
-            objective = 0.5 * float(x @ Hx) + float(g @ x)
+            Hx = problem.H.dot(x, out=self._Hx)
+            objective = 0.5 * float(x.dot(Hx)) + float(g.dot(x))
+            # A finite objective needs a finite x (an inf or NaN entry makes every entry of
+            # H x, so x^T H x, inf or NaN): the entries are looked at only when it is not.
+            has_x = math.isfinite(objective) or np.count_nonzero(np.isfinite(x)) == n
+        if x is not None and has_x:
             primal = problem.primal_residual(x)
-            if a.y is not None and a.z is not None and a.z_box is not None:
-                r = Hx + g  # stationarity: H x + g + A^T y + C^T z + z_box = 0
-                r += problem.A.T @ a.y
-                r += problem.C.T @ a.z
-                r += a.z_box
+            force = self._multiplier_force(problem, a)
+            if force is not None:
+                r = np.add(Hx, g, out=self._r)  # stationarity: H x + g + A^T y + C^T z + z_box
+                r += force
                 dual = float(np.abs(r, out=r).max())
             elif a.dual_residual is not None:
                 dual = float(a.dual_residual)
@@ -334,34 +347,42 @@ class QpBackend(ABC):
             if found and not primal <= self.accept_primal_tol:
                 found = False
                 status = f"{status}, but primal residual {primal:.3g} > {self.accept_primal_tol:g}"
-            elif found and dual is not None:
+            elif found and dual is not None and not dual <= self.accept_dual_tol:
                 rejection = self._dual_rejection(dual, Hx, g)
                 if rejection is not None:
                     found = False
                     status = f"{status}, {rejection}"
         else:
-            x = np.full(self.n, np.nan)
+            x = np.full(n, np.nan)
             primal, objective, found = np.inf, np.nan, False
             if a.solved:
                 status = f"{status}, but x is missing or not finite"
         return Solution(
-            x=x,
-            found=found,
-            status=status,
-            solver=self.solver,
-            iterations=a.iterations,
-            solve_time=a.solve_time,
-            build_time=check_time + a.build_time,
-            primal_residual=primal,
-            dual_residual=dual,
-            objective=objective,
-            warm_started=warm,
+            x,
+            found,
+            status,
+            self.solver,
+            a.iterations,
+            a.solve_time,
+            check_time + a.build_time,
+            primal,
+            dual,
+            objective,
+            warm,
         )
 
-    def _dual_rejection(self, dual: float, Hx: np.ndarray, g: np.ndarray) -> str | None:
-        """Why a dual residual is too large (relative to the cost's scale), or None."""
-        if dual <= self.accept_dual_tol:  # the scale is >= 1: no need to compute it
+    def _multiplier_force(self, problem: QpProblem, a: _Attempt) -> np.ndarray | None:
+        """:math:`A^T y + C^T z + z_{box}` (n,) of the attempt's multipliers, None without
+        them (a work array: valid until the next call)."""
+        if a.y is None or a.z is None or a.z_box is None:
             return None
+        force = np.add(problem.A.T @ a.y, a.z_box, out=self._force)
+        force += problem.C.T @ a.z
+        return force
+
+    def _dual_rejection(self, dual: float, Hx: np.ndarray, g: np.ndarray) -> str | None:
+        """Why a dual residual above ``accept_dual_tol`` is too large relative to the cost's
+        scale (>= 1), or None."""
         scale = max(1.0, float(np.abs(Hx).max()), float(np.abs(g).max()))
         if dual <= self.accept_dual_tol * scale:
             return None
@@ -424,12 +445,16 @@ class ProxqpBackend(QpBackend):
         self._u = np.empty(self.n_ineq)
 
     def _attempt(
-        self, problem: QpProblem, zero_eq: np.ndarray, zero_in: np.ndarray, warm: bool
+        self,
+        problem: QpProblem,
+        zero_eq: np.ndarray | None,
+        zero_in: np.ndarray | None,
+        warm: bool,
     ) -> _Attempt:
         t0 = time.perf_counter()
         p, qp = problem, self._qp
         l, u = p.l, p.u  # noqa: E741
-        if np.count_nonzero(zero_in):  # relaxed rows: free
+        if zero_in is not None and np.count_nonzero(zero_in):  # relaxed rows: free
             l, u = self._l, self._u  # noqa: E741
             np.copyto(l, p.l)
             np.copyto(u, p.u)
@@ -554,7 +579,11 @@ class OsqpBackend(QpBackend):
         self._fresh = True
 
     def _attempt(
-        self, problem: QpProblem, zero_eq: np.ndarray, zero_in: np.ndarray, warm: bool
+        self,
+        problem: QpProblem,
+        zero_eq: np.ndarray | None,
+        zero_in: np.ndarray | None,
+        warm: bool,
     ) -> _Attempt:
         t0 = time.perf_counter()
         p, n, me, mi = problem, self.n, self.n_eq, self.n_ineq
@@ -567,10 +596,9 @@ class OsqpBackend(QpBackend):
         u[me : me + mi] = p.u
         l[me + mi :] = p.lb
         u[me + mi :] = p.ub
-        if np.count_nonzero(zero_eq):  # relaxed rows: free
+        if zero_eq is not None and zero_in is not None:  # relaxed rows: free
             l[:me][zero_eq] = -np.inf
             u[:me][zero_eq] = np.inf
-        if np.count_nonzero(zero_in):
             l[me : me + mi][zero_in] = -np.inf
             u[me : me + mi][zero_in] = np.inf
         H_flat, K_flat = p.H.ravel(), K.ravel()
@@ -627,7 +655,15 @@ class DaqpBackend(QpBackend):
     measured), and the factorisation must be redone every tick anyway since H changes.
 
     Constraint order in DAQP's arrays: the n simple bounds, the inequality rows C, the equality
-    rows A; the multipliers come back in that order.
+    rows A; the multipliers come back in that order, that of the problem's stack
+    :math:`K = [I; C; A]`, so that :math:`A^T y + C^T z + z_{box} = K^T \\lambda` is one product.
+    The rows are the problem's own (a problem built from separate arrays is copied into this
+    backend's); its sides are clipped to ``±1e30`` into arrays of this backend, where the relaxed
+    rows are freed. The call converts and copies nothing (float64 C-contiguous arrays,
+    ``np.intc`` flags); of its ~30 µs on the whole-body QP (42 variables, 1 iteration from the
+    warm start; DAQP 0.11, measured) DAQP's setup (Cholesky factorisation, the equality rows'
+    reduction) takes ~25, its Python wrapper 3-5 (the settings, the result arrays, the
+    workspace's allocation), which a call through its C symbols would save only in part.
 
     Args:
         problem: gives the shape.
@@ -655,64 +691,98 @@ class DaqpBackend(QpBackend):
         self._settings = merged
         n, me, mi = self.n, self.n_eq, self.n_ineq
         m = n + mi + me
+        # DAQP's arrays: its rows [C; A] and sides, for a problem that does not hold them in
+        # its own stack (one not made by QpProblem.zeros); its clipped sides, its flags
         self._G = np.zeros((mi + me, n))  # (mi + me, n): [C; A]
-        self._bu = np.empty(m)
-        self._bl = np.empty(m)
-        self._sense_base = np.zeros(m, dtype=np.intc)
-        self._sense_base[n + mi :] = _DAQP_EQUALITY
-        self._sense = np.empty(m, dtype=np.intc)
+        self._upper, self._lower = np.empty(m), np.empty(m)  # [ub; u; b], [lb; l; b]
+        self._bu, self._bl = np.empty(m), np.empty(m)
+        self._sense = np.zeros(m, dtype=np.intc)
+        self._sense[n + mi :] = _DAQP_EQUALITY
+        self._eq_freed = False  # some equality rows' flags were cleared (relaxed rows)
+        self._status = {flag: f"{text} (exitflag {flag})" for flag, text in _DAQP_EXIT.items()}
+
+    def _daqp_rows(self, problem: QpProblem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """DAQP's rows :math:`[C; A]` and the sides :math:`[ub; u; b]`, :math:`[lb; l; b]`:
+        the problem's own stack when it has one (no copy), else this backend's copies."""
+        p, n, mi = problem, self.n, self.n_ineq
+        stack = p._stacked()
+        if stack is not None:
+            np.copyto(stack.upper_b, p.b)
+            return stack.rows, stack.upper, stack.lower
+        G, upper, lower = self._G, self._upper, self._lower
+        G[:mi], G[mi:] = p.C, p.A
+        upper[:n], upper[n : n + mi], upper[n + mi :] = p.ub, p.u, p.b
+        lower[:n], lower[n : n + mi], lower[n + mi :] = p.lb, p.l, p.b
+        return G, upper, lower
 
     def _attempt(
-        self, problem: QpProblem, zero_eq: np.ndarray, zero_in: np.ndarray, warm: bool
+        self,
+        problem: QpProblem,
+        zero_eq: np.ndarray | None,
+        zero_in: np.ndarray | None,
+        warm: bool,
     ) -> _Attempt:
         t0 = time.perf_counter()
         p, n, mi = problem, self.n, self.n_ineq
-        G, bu, bl, sense = self._G, self._bu, self._bl, self._sense
-        G[:mi] = p.C
-        G[mi:] = p.A
-        bu[:n] = p.ub
-        bl[:n] = p.lb
-        bu[n : n + mi] = p.u
-        bl[n : n + mi] = p.l
-        bu[n + mi :] = p.b
-        bl[n + mi :] = p.b
-        np.copyto(sense, self._sense_base)
-        if np.count_nonzero(zero_in):  # relaxed rows: free (DAQP would ignore a zero row)
-            bu[n : n + mi][zero_in] = np.inf
-            bl[n : n + mi][zero_in] = -np.inf
-        if np.count_nonzero(zero_eq):
-            bu[n + mi :][zero_eq] = np.inf
-            bl[n + mi :][zero_eq] = -np.inf
+        bu, bl, sense = self._bu, self._bl, self._sense
+        G, upper, lower = self._daqp_rows(p)
+        np.minimum(upper, _DAQP_INF, out=bu)  # DAQP's infinity
+        np.maximum(lower, -_DAQP_INF, out=bl)
+        if self._eq_freed:
+            sense[n + mi :] = _DAQP_EQUALITY
+            self._eq_freed = False
+        if zero_in is not None and zero_eq is not None:  # relaxed rows: free
+            bu[n : n + mi][zero_in] = _DAQP_INF  # (DAQP would ignore a zero row)
+            bl[n : n + mi][zero_in] = -_DAQP_INF
+            bu[n + mi :][zero_eq] = _DAQP_INF
+            bl[n + mi :][zero_eq] = -_DAQP_INF
             sense[n + mi :][zero_eq] = 0
-        np.minimum(bu, _DAQP_INF, out=bu)
-        np.maximum(bl, -_DAQP_INF, out=bl)
+            self._eq_freed = True
+        mutable = sense[: n + mi]
+        mutable.fill(0)
         if warm and self._last is not None:
             # The last accepted working set: rows with a nonzero multiplier, at the side it
-            # pushes against, if that side is still finite (not a row relaxed since).
-            lam = self._last.raw[: n + mi]  # the mutable rows' multipliers
-            upper = (lam > 0.0) & (bu[: n + mi] < _DAQP_INF)
-            lower = (lam < 0.0) & (bl[: n + mi] > -_DAQP_INF)
-            mutable = sense[: n + mi]
-            mutable[upper] |= _DAQP_ACTIVE
-            mutable[lower] |= _DAQP_ACTIVE | _DAQP_LOWER
+            # pushes against, if that side is still finite (not a row relaxed since). A loop
+            # over those few rows (at most n; 0-9 on the controller's QPs) costs less than the
+            # six whole-array NumPy calls of the same test.
+            lam = self._last.raw
+            for i in np.flatnonzero(lam[: n + mi]).tolist():
+                if lam[i] > 0.0:
+                    if bu[i] < _DAQP_INF:
+                        mutable[i] = _DAQP_ACTIVE
+                elif lam[i] < 0.0 and bl[i] > -_DAQP_INF:
+                    mutable[i] = _DAQP_ACTIVE | _DAQP_LOWER
         H, g = np.ascontiguousarray(p.H), np.ascontiguousarray(p.g)  # DAQP reads raw memory
         t1 = time.perf_counter()
         x, _, exitflag, info = daqp.solve(H, g, G, bu, bl, sense, **self._settings)
         t2 = time.perf_counter()
         lam = info["lam"]
         solved = exitflag == 1
+        status = self._status.get(exitflag)
         return _Attempt(
-            x=np.asarray(x) if solved else None,  # no iterate is worth keeping otherwise
-            y=lam[n + mi :],
-            z=lam[n : n + mi],
-            z_box=lam[:n],
-            solved=solved,
-            status=f"{_DAQP_EXIT.get(exitflag, 'unknown')} (exitflag {exitflag})",
-            iterations=int(info["iterations"]),
-            solve_time=t2 - t1,
-            build_time=t1 - t0,
-            raw=lam,
+            x if solved else None,  # no iterate is worth keeping otherwise
+            lam[n + mi :],
+            lam[n : n + mi],
+            lam[:n],
+            solved,
+            f"unknown (exitflag {exitflag})" if status is None else status,
+            int(info["iterations"]),
+            t2 - t1,
+            t1 - t0,
+            None,
+            lam,
         )
+
+    def _multiplier_force(self, problem: QpProblem, a: _Attempt) -> np.ndarray | None:
+        """:math:`[I; C; A]^T \\lambda` of DAQP's multipliers (in that order): one product with
+        the problem's stack, or two with this backend's copy of the rows."""
+        stack = problem._stacked()
+        if stack is not None:
+            return a.raw.dot(stack.K, out=self._force)
+        n = self.n
+        force = a.raw[n:].dot(self._G, out=self._force)
+        force += a.raw[:n]
+        return force
 
 
 def _daqp_setting_names() -> set[str]:
@@ -757,7 +827,11 @@ class QpsolversBackend(QpBackend):
         self._uses_initvals = self.solver not in _IGNORES_INITVALS
 
     def _attempt(
-        self, problem: QpProblem, zero_eq: np.ndarray, zero_in: np.ndarray, warm: bool
+        self,
+        problem: QpProblem,
+        zero_eq: np.ndarray | None,
+        zero_in: np.ndarray | None,
+        warm: bool,
     ) -> _Attempt:
         last = self._last
         initvals = last.x if warm and self._uses_initvals and last is not None else None

@@ -36,6 +36,11 @@ class ConeParams(Record):
         min_share: in double support (outside a step's weight shift) each foot carries at least
             this fraction of the weight, as in ``alpha_split``: with 5 N on it, the unloaded
             foot of a wide stance slid and the robot stepped again and fell (0 <= s < 0.5).
+        shift_cap: during a step's weight shift the foot about to lift off carries at most its
+            α share of the vertical force, :math:`f_z \\le \\max(f_{min}, \\alpha_i F_{act,z})`
+            (the unloading ``alpha_split`` gets by construction, as a bound), so that it unloads
+            before lift-off; false: only the soft wrench regularisation pulls toward it (the QP
+            then kept 95–127 N on that foot until the stepping logic's time-out).
     """
 
     mu: number(gt=0, le=MAX_FRICTION) = 0.7
@@ -44,3 +49,4 @@ class ConeParams(Record):
     yaw_moment: Bool = True
     cop_margin: NonNegativeFloat = 0.01
     min_share: number(ge=0, lt=0.5) = 0.05
+    shift_cap: Bool = True

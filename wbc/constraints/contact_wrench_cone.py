@@ -45,6 +45,7 @@ the problem primal infeasible. The row count never changes.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
@@ -241,16 +242,17 @@ class ContactWrenchCone:
         else:
             self.inequality.relax()
 
-    def set_stance(self, active: bool, f_min: float) -> None:
-        """:meth:`set_normal_force_bounds` ``(f_min)`` and :meth:`set_active` ``(active)``,
-        skipped when both are what the last call set (the per-tick path of a strategy)."""
-        state = (bool(active), float(f_min))
+    def set_stance(self, active: bool, f_min: float, f_max: float = math.inf) -> None:
+        """:meth:`set_normal_force_bounds` ``(f_min, f_max)`` and :meth:`set_active`
+        ``(active)``, skipped when all are what the last call set (the per-tick path of a
+        strategy)."""
+        state = (bool(active), float(f_min), float(f_max))
         last = self._state
         if last is None or last[0] != state[0]:
-            self.set_normal_force_bounds(f_min)
+            self.set_normal_force_bounds(f_min, f_max)
             self.set_active(active)
-        elif last[1] != state[1]:  # the same rows on (or relaxed): only f_z's bounds change
-            self.set_normal_force_bounds(f_min)
+        elif last[1] != state[1] or last[2] != state[2]:  # only f_z's bounds change
+            self.set_normal_force_bounds(f_min, f_max)
         self._state = state
 
     def set_sole_rotation(self, rotation_sole_to_world: np.ndarray) -> Inequality:
@@ -298,6 +300,32 @@ def stance_min_force(cone: ConeParams, weight: float, contacts: ContactPlan) -> 
     return cone.f_min
 
 
+def stance_max_forces(
+    cone: ConeParams, alpha: Sequence[float], force_z: float, f_min: float, contacts: ContactPlan
+) -> tuple[float, ...]:
+    """Maximum normal force of each foot this tick [N] (see :attr:`ConeParams.shift_cap`).
+
+    During a step's weight shift the foot about to lift off (the one that is not
+    ``contacts.support``) gets :math:`f_{z,i} \\le \\max(f_{min}, \\alpha_i F_{act,z})`; every
+    other foot, and every foot outside a weight shift, is unbounded (inf).
+
+    Args:
+        cone: cone parameters.
+        alpha: the applied α of the feet (the layer's, with the stepping logic's floor) [-].
+        force_z: the vertical force the layer asks of the ground, :math:`F_{act,z}` [N].
+        f_min: the stance feet's minimum normal force this tick [N].
+        contacts: this tick's contact plan.
+    """
+    n = len(contacts.stance)
+    if not cone.shift_cap or contacts.phase is not Phase.WEIGHT_SHIFT or contacts.support is None:
+        return (math.inf,) * n
+    limits = [math.inf] * n
+    for foot in range(n):
+        if foot != contacts.support:
+            limits[foot] = max(f_min, float(alpha[foot]) * max(force_z, 0.0))
+    return tuple(limits)
+
+
 def make_cones(
     layout: VariableLayout, model: RobotModel, params: ConeParams
 ) -> list[ContactWrenchCone]:
@@ -324,7 +352,8 @@ def update_cones(
     force (with the layer's g: :math:`\\omega_0^2 z`)."""
     weight = model.mass * balance.omega0**2 * float(balance.com[2])
     f_min = stance_min_force(params, weight, contacts)
-    for cone, on in zip(cones, contacts.stance, strict=True):
+    f_max = stance_max_forces(params, balance.alpha, float(balance.w_act[2]), f_min, contacts)
+    for cone, on, cap in zip(cones, contacts.stance, f_max, strict=True):
         if on:
             cone.update(model)  # ground frame at the sole's yaw
-        cone.set_stance(on, f_min)
+        cone.set_stance(on, f_min, cap)

@@ -53,6 +53,7 @@ a target) is not updated, a released cone is not rotated, and H is formed once p
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -160,8 +161,9 @@ class Contact:
     swing: SwingFootTask | None
     in_stance: bool = True
     anchored: bool = False
-    #: (in stance, f_min, tracking a target) last applied to the cone and tasks (None: never)
-    applied: tuple[bool, float, bool] | None = field(default=None, repr=False)
+    #: (in stance, f_min, tracking a target, f_max) last applied to the cone and tasks
+    #: (None: never)
+    applied: tuple[bool, float, bool, float] | None = field(default=None, repr=False)
 
     @property
     def equality(self) -> Equality:
@@ -489,6 +491,7 @@ class InverseDynamicsFormulation:
         *,
         swing: SwingTarget | None = None,
         min_normal_force: float | None = None,
+        max_normal_force: Sequence[float] | None = None,
     ) -> None:
         """Which contacts support the robot, and the swing target.
 
@@ -504,6 +507,9 @@ class InverseDynamicsFormulation:
                 weight shift before lift-off), or None.
             min_normal_force: :math:`f_{min}` of every stance contact this tick [N]; None: each
                 cone record's ``f_min``.
+            max_normal_force: :math:`f_{max}` of each sole this tick [N] (inf: none), e.g. the
+                weight shift's cap (:func:`~wbc.constraints.contact_wrench_cone.stance_max_forces`);
+                None: none.
 
         Raises:
             WbcError: wrong number of flags, a stance sole that is no contact, or a swing target
@@ -540,9 +546,10 @@ class InverseDynamicsFormulation:
                     contact.swing.set_active(tracking)
                 applied = None
             f_min = float(f_min)
-            if applied is None or applied[1] != f_min:  # the cone's bounds (f_max: none)
-                contact.cone.set_normal_force_bounds(f_min)
-                contact.applied = (on, f_min, tracking)
+            f_max = math.inf if max_normal_force is None else float(max_normal_force[foot])
+            if applied is None or applied[1] != f_min or applied[3] != f_max:  # the bounds
+                contact.cone.set_normal_force_bounds(f_min, f_max)
+                contact.applied = (on, f_min, tracking, f_max)
             if not on:
                 contact.anchored = False
             contact.in_stance = on

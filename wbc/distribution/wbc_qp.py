@@ -43,7 +43,7 @@ from wbc.balance.contact_plan import ContactPlan
 from wbc.balance.layer import BalanceOutput
 from wbc.config.cone import ConeParams
 from wbc.config.strategies import WbcQpConfig
-from wbc.constraints.contact_wrench_cone import stance_min_force
+from wbc.constraints.contact_wrench_cone import stance_max_forces, stance_min_force
 from wbc.distribution.formulation import InverseDynamicsFormulation
 from wbc.distribution.strategy import StrategyResult
 from wbc.distribution.wrench_qp import vertical_shares
@@ -156,10 +156,13 @@ class WbcQp:
         g = balance.omega0**2 * float(balance.com[2])  # the layer's g: ω0² = g / z
         weight = model.mass * balance.omega0**2 * float(balance.com[2])  # m g, as update_cones
         f_min = stance_min_force(self.cone, weight, contacts)
-        formulation = self.formulation
-        formulation.set_stance(contacts.stance, swing=contacts.swing, min_normal_force=f_min)
-        acceleration = self._com_acceleration  # F_act / m - g e_z
         w_act = balance.w_act
+        f_max = stance_max_forces(self.cone, balance.alpha, float(w_act[2]), f_min, contacts)
+        formulation = self.formulation
+        formulation.set_stance(
+            contacts.stance, swing=contacts.swing, min_normal_force=f_min, max_normal_force=f_max
+        )
+        acceleration = self._com_acceleration  # F_act / m - g e_z
         np.divide(w_act[:3], model.mass, out=acceleration)
         acceleration[2] -= g
         self.com.set_reference(acceleration=acceleration)

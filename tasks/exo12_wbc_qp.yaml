@@ -58,6 +58,7 @@ controller:
       yaw_moment: true        # bound the yaw moment too (full wrench cone)
       cop_margin: 0.01        # COP rows on the sole shrunk by this [m]
       min_share: 0.05         # least share of the weight per foot in double support
+      shift_cap: true          # weight shift: the lifting foot capped at its α share of F_act,z
     torque_limits:
       enabled: true
       scale: 1.0              # fraction of the model's torque limits, in (0, 1]

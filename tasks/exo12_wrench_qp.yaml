@@ -38,6 +38,7 @@ controller:
       yaw_moment: true        # bound the yaw moment too (full wrench cone)
       cop_margin: 0.01        # COP rows on the sole shrunk by this [m]
       min_share: 0.05         # least share of the weight per foot in double support
+      shift_cap: true          # weight shift: the lifting foot capped at its α share of F_act,z
   icp:
     k_icp: 100.0              # paper [1/s]
     sz_ratio: 0.7             # paper: stability zone = 70 % of the support polygon

@@ -63,6 +63,7 @@ CONE = {
     "yaw_moment": True,
     "cop_margin": 0.01,
     "min_share": 0.05,
+    "shift_cap": True,
 }
 WBC_QP_CONSTRAINTS = {
     "contact_wrench_cone": CONE,

@@ -61,6 +61,7 @@ CHANGED_CONSTRAINTS: dict[str, dict[str, Any]] = {
         "yaw_moment": False,
         "cop_margin": 0.015,
         "min_share": 0.07,
+        "shift_cap": False,
     },
     "torque_limits": {"enabled": True, "scale": 0.9},
     "joint_acceleration_limits": {"enabled": True, "max": 123.0},
@@ -133,6 +134,7 @@ def _reached_cone(strategy: WbcQp) -> dict[str, Any]:
                 "yaw_moment": cone.yaw == "caron",
                 "cop_margin": round(float(margin[0]), 12),
                 "min_share": strategy.cone.min_share,  # read by the glue, per tick
+                "shift_cap": strategy.cone.shift_cap,  # read by the glue, per tick
             }
         )
     assert values[0] == values[1]

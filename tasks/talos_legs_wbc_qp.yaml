@@ -68,7 +68,7 @@ controller:
       cop_margin: 0.01        # COP rows on the sole shrunk by this [m]
       min_share: 0.05         # least share of the weight per foot in double support
       shift_cap: true          # weight shift: the lifting foot capped at its α share of F_act,z
-                               # (default campaign: 27.0 -> 28.2 N s at 135°, 44.8 -> 46.4 at 180°,
+                               # (exo12, default campaign: 27.0 -> 28.2 N s at 135°, 44.8 -> 46.4 at 180°,
                                # 43.5 -> 48.5 at 202.5°, no direction worse)
     torque_limits:
       enabled: true

@@ -14,6 +14,7 @@ import math
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+from scipy.spatial import Delaunay
 
 from wbc.balance.cases import BalanceCase
 from wbc.balance.layer import BalanceLayer, BalanceOutput, FeetState
@@ -253,3 +254,33 @@ def test_cop_during_a_step_brings_the_icp_to_the_target_at_touchdown() -> None:
     )
     assert error < 0.005
     assert error_open > 10 * error
+
+
+def _in_hull(points: np.ndarray, p: np.ndarray) -> bool:
+    return bool(Delaunay(points).find_simplex(p) >= 0)
+
+
+@pytest.mark.parametrize(
+    ("xi0", "expected"),
+    [((0.11, 0.0), True), ((0.0, 0.16), False)],
+    ids=["forward: the step captures", "sideways over the stance foot: beyond reach"],
+)
+def test_a_step_beyond_reach_is_reported(xi0: tuple[float, float], expected: bool) -> None:
+    """``within_reach``: eq. (7)'s prediction (integrated here) against the hull of the
+    support sole and the swing sole at the clipped step (soles built here), by Delaunay. The
+    presets' step time t_s = 0.35 s (the paper's 1 s puts both predictions out of reach)."""
+    layer = BalanceLayer(MASS, BalanceParams(t_s=0.35))
+    out = run(layer, 1.0, np.array(xi0))
+    plan = out.plan
+    assert out.case is BalanceCase.OUTSIDE_SP and plan is not None
+    predicted = _eq7(np.array(xi0), plan.cop_t0, layer.params.t_s)
+    support = np.array([[0.0, 0.1], [0.0, -0.1]])[plan.support]
+    half = np.array([0.1, 0.05])
+    box = np.array([[sx, sy] for sx in (-1, 1) for sy in (-1, 1)]) * half
+    swing_centre = plan.step_location
+    corners = np.vstack([support + box, swing_centre + box])
+    assert _in_hull(corners, predicted) is expected
+    assert plan.within_reach is expected
+    assert layer.plans_beyond_reach == (0 if expected else 1)
+    layer.reset()
+    assert layer.plans_beyond_reach == 0

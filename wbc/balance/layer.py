@@ -30,7 +30,7 @@ Order within a tick, and why:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -134,6 +134,16 @@ def _balance_output(**fields: Any) -> BalanceOutput:
     return out
 
 
+def _captures(plan: StepPlan, support_corners_xy: np.ndarray, support_xy: np.ndarray) -> bool:
+    """Whether eq. (7)'s prediction lies in the polygon the clipped step makes: the hull of the
+    support sole's corners and the same corners moved by the step (the swing sole lands
+    parallel to the support sole at ``plan.step_location``)."""
+    corners = np.asarray(support_corners_xy, float)
+    offset = np.asarray(plan.step_location, float) - np.asarray(support_xy, float)
+    landed = ConvexPolygon.hull(np.vstack([corners, corners + offset]))
+    return landed.contains(plan.icp_predicted)
+
+
 class BalanceLayer:
     """The ICP layer. Stateful for the step plan, the held COM height and the last applied α and
     desired COP.
@@ -152,6 +162,9 @@ class BalanceLayer:
         self._cop_last: np.ndarray | None = None
         self._t_last: float | None = None
         self._step_sole_cache: tuple[ConvexPolygon, StepPlan | None, ConvexPolygon] | None = None
+        #: steps planned whose eq. (7) prediction the reachable step cannot capture
+        #: (:attr:`StepPlan.within_reach` False), since construction or the last :meth:`reset`
+        self.plans_beyond_reach = 0
         p = self.params
         self.geometry = GeometryCache(p.sz_ratio, p.cop_margin, p.geometry_tolerance)
 
@@ -162,6 +175,7 @@ class BalanceLayer:
         self._alpha_last = None
         self._cop_last = None
         self._t_last = None
+        self.plans_beyond_reach = 0
         self.geometry.reset()
 
     def adapt_plan(self, plan: StepPlan) -> None:
@@ -208,9 +222,13 @@ class BalanceLayer:
             cop0 = soles_inner[support].project(xi)
             if p.plan_cop == "t0" and self._cop_last is not None:
                 cop0 = self._cop_last
-            self.plan = plan_step(
+            plan = plan_step(
                 t, xi, cop0, w0, p.t_s, feet.centers_xy, float(feet.yaw[support]), p.step_limits
             )
+            if not _captures(plan, feet.corners_xy[plan.support], feet.centers_xy[plan.support]):
+                plan = replace(plan, within_reach=False)
+                self.plans_beyond_reach += 1
+            self.plan = plan
         plan = self.plan
         k_icp = p.k_icp
         open_loop = p.mode == "open_loop"

@@ -57,6 +57,10 @@ class StepPlan:
         step_ideal: :math:`2\\xi(t_s) - X_{support}` [m] (2,).
         step_location: the clipped, reachable swing-foot centre [m] (2,).
         t_touchdown: :math:`t_0 + t_s`, the planned touchdown time [s].
+        within_reach: eq. (7)'s prediction lies in the support polygon the clipped step makes
+            (the hull of the support sole and the swing sole at ``step_location``); False: the
+            step the box allows cannot capture the predicted ICP ("beyond reach"), and another
+            step will be needed, if any can (set by the layer, which knows the soles).
     """
 
     t0: float
@@ -69,6 +73,7 @@ class StepPlan:
     step_ideal: np.ndarray
     step_location: np.ndarray
     t_touchdown: float
+    within_reach: bool = True
 
 
 def clip_step(

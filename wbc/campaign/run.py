@@ -29,9 +29,11 @@ from the (first) push's start to the run's end:
 * commanded torques: peak :math:`\\max|\\tau|` [N m], RMS over ticks and joints [N m], peak as a
   fraction of the motor limits;
 * friction: measured :math:`|f_t| / f_n` of the loaded feet over the ground's μ, peak [-];
-* steps taken; the bisected push's start [s] and trigger (``time``: quiet stance,
-  ``correction`` / ``step``: its trigger held, ``deadline``: it did not); the impulse the
-  plant applied, primer included, ``impulse_x``, ``impulse_y`` [N s] (world axes);
+* steps taken, and those planned beyond reach (eq. 7's ICP outside the polygon the
+  reachable step makes: ``steps_beyond_reach``); the bisected push's start [s] and trigger
+  (``time``: quiet stance, ``correction`` / ``step``: its trigger held, ``deadline``: it did
+  not); the impulse the plant applied, primer included, ``impulse_x``, ``impulse_y`` [N s]
+  (world axes);
 * control tick time (``last_timings['total']``) median and max [µs].
 """
 
@@ -74,6 +76,7 @@ class RunResult:
     reason: str
     t_end: float
     steps: int
+    steps_beyond_reach: int
     push_start: float
     push_trigger: str
     impulse_x: float
@@ -224,6 +227,7 @@ def run_spec(spec: RunSpec) -> RunResult:
         reason=reason,
         t_end=round(t_end, 6),
         steps=int(controller.stepping.steps_taken),
+        steps_beyond_reach=int(controller.layer.plans_beyond_reach),
         push_start=round(push_start, 6),
         push_trigger=push_trigger,
         impulse_x=float(plant.impulse_applied[0]),

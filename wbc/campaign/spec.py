@@ -24,9 +24,9 @@ from wbc.config.strategies import WbcQpConfig
 
 __all__ = ["SPEC_VERSION", "RunSpec", "build_spec", "direction_angle"]
 
-SPEC_VERSION = 2
+SPEC_VERSION = 3
 """Bumped when the meaning of a run's result changes (metrics, criteria), so that old results
-are not reused."""
+are not reused (3: the ``steps_beyond_reach`` metric)."""
 
 _IMPULSE_DIGITS = 6  # impulses rounded to 1e-6 N s in the key and the run (as Chain.digits)
 

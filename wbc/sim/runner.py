@@ -82,6 +82,9 @@ class RunSummary:
             or None.
         stop_time: the stopping tick's time [s], or None.
         log_rows: rows written to the log [-].
+        steps: steps taken (touchdowns of the stepping logic), None without a balance layer.
+        steps_beyond_reach: steps planned whose eq. (7) ICP prediction the step the box allows
+            cannot capture (:attr:`wbc.balance.step_planner.StepPlan.within_reach`).
     """
 
     scenario: str
@@ -104,6 +107,8 @@ class RunSummary:
     stop_time: float | None = None
     impulse_requested: tuple[float, float, float] | None = None
     log_rows: int = 0
+    steps: int | None = None
+    steps_beyond_reach: int = 0
 
     def lines(self) -> list[str]:
         """Human-readable summary lines."""
@@ -124,6 +129,7 @@ class RunSummary:
             f"pushes        impulse applied ({ix:.2f}, {iy:.2f}, {iz:.2f}) N s{self._requested()}",
             f"outcome       {outcome}",
             *self._fallback_lines(),
+            *self._step_lines(),
             f"base drift    {self.max_base_drift * 100:.2f} cm max (horizontal)",
             f"COM speed     {self.max_com_speed:.3f} m/s max (horizontal)",
             f"log           {self.log_path}",
@@ -135,6 +141,18 @@ class RunSummary:
         if req is None or np.allclose(req, self.impulse_total, rtol=1e-9, atol=1e-9):
             return ""
         return f" of ({req[0]:.2f}, {req[1]:.2f}, {req[2]:.2f}) N s requested (run ended early)"
+
+    def _step_lines(self) -> list[str]:
+        """``steps         2 taken; 1 planned beyond reach (...)``, with a balance layer."""
+        if self.steps is None:
+            return []
+        line = f"steps         {self.steps} taken"
+        if self.steps_beyond_reach:
+            line += (
+                f"; {self.steps_beyond_reach} planned beyond reach (eq. 7's ICP outside the "
+                "polygon the reachable step makes)"
+            )
+        return [line]
 
     def _fallback_lines(self) -> list[str]:
         """``fallback      accept 298, retry 0, hold 2, safe 0, stop 0 (ticks)``, if counted."""
@@ -514,6 +532,8 @@ def run_prepared(
         stopped=None if stopped is None else str(stopped),
         stop_time=None if stopped is None else stopped.t,
         log_rows=recorder.rows,
+        steps=None if balance is None else balance.stepping.steps_taken,
+        steps_beyond_reach=0 if balance is None else balance.layer.plans_beyond_reach,
     )
 
 

@@ -168,7 +168,10 @@ def summary_rows(outcome: CampaignOutcome) -> list[dict[str, Any]]:
     stood; ``non_monotonic``: directions where a push stood although a smaller one fell (a
     sweep looks for them; a bisection, which assumes there are none, rarely sees one); the
     tracking, COP, torque, friction and step columns over the runs that stood
-    (a falling robot's numbers say nothing about tracking); tick times over all runs [µs].
+    (a falling robot's numbers say nothing about tracking); ``falls_beyond_reach``: the share
+    of the falls in which a step was planned beyond reach (eq. 7's ICP outside the polygon
+    the reachable step makes: the step box, not the control, stopped the recovery; NaN
+    without a fall); tick times over all runs [µs].
     """
     rows = []
     for cname in outcome.conditions:
@@ -177,6 +180,8 @@ def summary_rows(outcome: CampaignOutcome) -> list[dict[str, Any]]:
             pairs = [(s, r) for s, r in outcome.runs if s.label == label and s.condition == cname]
             runs = [r for _, r in pairs]
             stood = [r for r in runs if r["stood"]]
+            fell = [r for r in runs if not r["stood"]]
+            beyond = sum(1 for r in fell if r["steps_beyond_reach"] > 0)
             by_direction: dict[int, list[tuple[float, bool]]] = {}
             for spec, result in pairs:
                 by_direction.setdefault(spec.direction, []).append(
@@ -206,6 +211,7 @@ def summary_rows(outcome: CampaignOutcome) -> list[dict[str, Any]]:
                     "tau_rms": col("tau_rms", "mean"),
                     "friction_usage": col("friction_usage", "max"),
                     "steps_max": col("steps", "max"),
+                    "falls_beyond_reach": beyond / len(fell) if fell else math.nan,
                     "tick_median_us": col("tick_median_us", "mean", runs),
                     "tick_max_us": col("tick_max_us", "max", runs),
                     "wall_mean": col("wall", "mean", runs),

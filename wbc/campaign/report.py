@@ -44,6 +44,7 @@ _TABLE_HEADER = (
     ("tau_rms", "τ RMS [N m]", "{:.1f}"),
     ("friction_usage", "f_t/(μ f_n) max", "{:.2f}"),
     ("steps_max", "steps max", "{:.0f}"),
+    ("falls_beyond_reach", "falls after a step beyond reach", "{:.0%}"),
     ("tick_median_us", "tick median [µs]", "{:.0f}"),
 )
 
@@ -188,7 +189,10 @@ def write_report(outcome: CampaignOutcome, out: Path, wall: float | None = None)
         "the step planner's box and minimum step time), the dotted one the same with up to "
         "two steps; *region / LIP* is the area of each strategy's region over the LIP's "
         "(one step; *2 steps*: over the two-step one). Tracking, COP, torque, friction and "
-        "step columns are over the runs that stood; the tick time over all runs.",
+        "step columns are over the runs that stood; *falls after a step beyond reach* is the "
+        "share of the falls in which a step was planned whose eq. (7) ICP lies outside the "
+        "polygon the step box allows (the box, not the control, ended the recovery); the tick "
+        "time over all runs.",
         "",
         f"Runs: {len(outcome.runs)} ({outcome.stats.executed} run now, "
         f"{outcome.stats.reused} reused from an earlier start)"

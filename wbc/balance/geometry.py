@@ -53,8 +53,9 @@ class SupportGeometry:
         sp: support polygon; sz: stability zone (SP scaled by the SZ ratio about its centroid).
         soles_inner: each sole polygon shrunk by the COP margin.
         sp_inner: hull of the stance feet's ``soles_inner``.
-        facet_index: triangles (m, 3) of the realisable (COP, α₀) set's hull, kept from the
-            phase's build, or None to build the hull when :attr:`alpha_facets` is first read.
+        facet_index: triangles (vertex index triples) of the realisable (COP, α₀) set's hull,
+            kept from the phase's build, or None to build the hull when :attr:`alpha_facets`
+            is first read.
     """
 
     stance: tuple[bool, ...]
@@ -63,7 +64,7 @@ class SupportGeometry:
     sz: ConvexPolygon
     soles_inner: tuple[ConvexPolygon, ...]
     sp_inner: ConvexPolygon
-    facet_index: np.ndarray | None = None
+    facet_index: list[list[int]] | None = None
 
     @cached_property
     def alpha_facets(self) -> np.ndarray | None:
@@ -73,9 +74,9 @@ class SupportGeometry:
         if len(self.stance) != 2 or not all(self.stance):
             return None
         if self.facet_index is not None:
-            facets = _facets(_lifted(self.soles_inner), self.facet_index)
-            if facets is not None:
-                return facets
+            rows = _facet_rows(_lifted(self.soles_inner), self.facet_index)
+            if rows is not None:
+                return np.array(rows)
         return alpha_facets(*self.soles_inner)
 
     @cached_property
@@ -404,7 +405,7 @@ class GeometryCache:
         self.refreshes = 0  # coordinate refreshes on the kept structure
         self._sp_index: list[int] | None = None
         self._inner_index: list[int] | None = None
-        self._facet_index: np.ndarray | None = None
+        self._facet_index: list[list[int]] | None = None
 
     def reset(self) -> None:
         """Forget the cached geometry."""
@@ -467,7 +468,8 @@ class GeometryCache:
         self._facet_index = None
         if len(stance) == 2 and all(stance):
             try:
-                self._facet_index = np.asarray(ConvexHull(_lifted(geometry.soles_inner)).simplices)
+                lifted = np.array(_lifted(geometry.soles_inner))
+                self._facet_index = np.asarray(ConvexHull(lifted).simplices).tolist()
             except QhullError:
                 self._facet_index = None
         self.current = geometry
@@ -504,28 +506,39 @@ class GeometryCache:
         return self.current
 
 
-def _lifted(soles: Sequence[ConvexPolygon]) -> np.ndarray:
-    """Sole 0's vertices at height 1 and sole 1's at 0 (the (x, α₀) points of eq. 1)."""
-    v0, v1 = soles[0].vertices, soles[1].vertices
-    return np.vstack(
-        [np.column_stack([v0, np.ones(len(v0))]), np.column_stack([v1, np.zeros(len(v1))])]
-    )
+def _lifted(soles: Sequence[ConvexPolygon]) -> list[list[float]]:
+    """Sole 0's vertices at height 1 and sole 1's at 0 (the (x, α₀) points of eq. 1), as rows
+    (x, y, α₀) of Python floats."""
+    return [[x, y, 1.0] for x, y in soles[0].vertices.tolist()] + [
+        [x, y, 0.0] for x, y in soles[1].vertices.tolist()
+    ]
 
 
-def _facets(points: np.ndarray, simplices: np.ndarray) -> np.ndarray | None:
-    """Outward facet equations (m, 4) of the kept triangles at ``points``, or None when they no
-    longer bound every point (the hull's structure changed)."""
-    a, b, c = points[simplices[:, 0]], points[simplices[:, 1]], points[simplices[:, 2]]
-    u, w = b - a, c - a
-    normals = u[:, _YZX] * w[:, _ZXY] - u[:, _ZXY] * w[:, _YZX]  # u × w
-    normals /= np.sqrt(np.sum(normals * normals, axis=1, keepdims=True))
-    offsets = -np.sum(normals * a, axis=1)
-    flip = np.where(normals @ points.mean(axis=0) + offsets > 0.0, -1.0, 1.0)  # outward
-    facets = np.column_stack([normals, offsets]) * flip[:, None]
-    if float((points @ facets[:, :3].T + facets[:, 3]).max()) > 1e-9:
-        return None
-    return facets
+def _facet_rows(points: list[list[float]], simplices: list[list[int]]) -> list[list[float]] | None:
+    """Outward facet equations ``[n_x, n_y, n_α, b]`` of the kept triangles at ``points``
+    (rows (x, y, α₀) of Python floats), or None as soon as one of them no longer bounds every
+    point by 1e-9 (the hull's structure changed).
 
-
-_YZX = np.array([1, 2, 0])
-_ZXY = np.array([2, 0, 1])
+    Triangle (a, b, c): :math:`n = (b - a) \\times (c - a) / \\lVert\\cdot\\rVert`,
+    :math:`b = -n \\cdot a`, both negated when the points' mean lies outside (the outward
+    orientation)."""
+    count = len(points)
+    mx = sum(p[0] for p in points) / count
+    my = sum(p[1] for p in points) / count
+    mz = sum(p[2] for p in points) / count
+    rows = []
+    for i, j, k in simplices:
+        (ax, ay, az), (bx, by, bz), (cx, cy, cz) = points[i], points[j], points[k]
+        ux, uy, uz = bx - ax, by - ay, bz - az
+        wx, wy, wz = cx - ax, cy - ay, cz - az
+        nx, ny, nz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
+        norm = math.sqrt(nx * nx + ny * ny + nz * nz)
+        nx, ny, nz = nx / norm, ny / norm, nz / norm
+        offset = -(nx * ax + ny * ay + nz * az)
+        if nx * mx + ny * my + nz * mz + offset > 0.0:
+            nx, ny, nz, offset = -nx, -ny, -nz, -offset
+        for px, py, pz in points:
+            if nx * px + ny * py + nz * pz + offset > 1e-9:
+                return None
+        rows.append([nx, ny, nz, offset])
+    return rows

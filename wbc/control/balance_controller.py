@@ -78,8 +78,11 @@ class BalanceController:
         # Per leg: the hip joint (first of the chain) and the ankle joint (last but one: the two
         # ankle axes meet at one point on both robots), and the straight leg's hip–ankle length.
         self._leg_joints = [self._hip_and_ankle(foot) for foot in range(len(model.leg_v))]
-        # The same joints in one row: every hip, then every ankle.
-        self._hips_then_ankles = [h for h, _ in self._leg_joints] + [a for _, a in self._leg_joints]
+        # The same joints' centres, every hip then every ankle: views of Pinocchio's placements
+        # (data.oMi[j] and its translation are references into the data, updated in place).
+        oMi = model.data.oMi
+        self._hip_translations = [oMi[h].translation for h, _ in self._leg_joints]
+        self._ankle_translations = [oMi[a].translation for _, a in self._leg_joints]
         self.leg_length = self._straight_leg_length()
         self._stance: tuple[bool, bool] = (True, True)
         self.last_balance: BalanceOutput | None = None
@@ -119,21 +122,18 @@ class BalanceController:
         positions, rotations = model.sole_positions, model.sole_rotations
         centers = positions[:, :2].copy()
         # Each sole's corners: (R c_local + o)_xy, all feet at once (sole_corners, batched).
-        corners_3d = self._local_corners @ rotations.transpose(0, 2, 1) + positions[:, None, :]
+        corners_3d = self._local_corners @ rotations.transpose(0, 2, 1)
+        corners_3d += positions[:, None, :]
         corners = tuple(corners_3d[:, :, :2])
         yaw = np.arctan2(rotations[:, 1, 0], rotations[:, 0, 0])
-        oMi = model.data.oMi
-        joints = np.array([oMi[j].translation for j in self._hips_then_ankles])
-        n_legs = len(self._leg_joints)
-        hips, ankles = joints[:n_legs], joints[n_legs:]
         return FeetState(
             centers,
             corners,  # type: ignore[arg-type]
             yaw,
             self._stance,
-            hips_world=hips,
-            ankles_world=ankles,
-            leg_length=self.leg_length,
+            np.array(self._hip_translations),
+            np.array(self._ankle_translations),
+            self.leg_length,
         )
 
     def compute(self, measurement: Measurement) -> np.ndarray:

@@ -474,6 +474,9 @@ class QpAssembler:
         self._obj_starts = np.array(
             [self._obj_rows[k].start for k in self._obj_nonempty], dtype=np.intp
         )
+        # weighted_objectives' flags and the stacked weights' bytes they were read from
+        self._weighted: list[bool] = []
+        self._weighted_from: bytes | None = None
 
     # --- adoption ---------------------------------------------------------------------------
 
@@ -616,14 +619,19 @@ class QpAssembler:
 
     def weighted_objectives(self) -> list[bool]:
         """Per objective, whether any of its rows has a weight > 0 (an objective whose weights
-        are all 0 adds nothing to H and g; one reduction over the stacked weights)."""
+        are all 0 adds nothing to H and g; one reduction over the stacked weights, redone only
+        when the stacked weights differ from the last call's, compared bytewise; the list is
+        the assembler's: do not modify)."""
         self._readopt()
-        flags = [False] * len(self.objectives)
-        if self._w_obj.size:
-            peaks = (np.maximum.reduceat(self._w_obj, self._obj_starts) > 0.0).tolist()
-            for k, flag in zip(self._obj_nonempty, peaks, strict=True):
-                flags[k] = flag
-        return flags
+        weights = self._w_obj.tobytes()
+        if weights != self._weighted_from:
+            flags = [False] * len(self.objectives)
+            if self._w_obj.size:
+                peaks = (np.maximum.reduceat(self._w_obj, self._obj_starts) > 0.0).tolist()
+                for k, flag in zip(self._obj_nonempty, peaks, strict=True):
+                    flags[k] = flag
+            self._weighted, self._weighted_from = flags, weights
+        return self._weighted
 
     @property
     def stacked_objective(self) -> tuple[np.ndarray, np.ndarray]:

@@ -457,6 +457,7 @@ class QpAssembler:
         self._b_bar = np.zeros(n_obj)
         self._sqrt_w = np.zeros(n_obj)
         self._negative = np.zeros(n_obj, dtype=bool)  # the weights' check
+        self._sqrt_from: bytes | None = None  # the stacked weights sqrt_w was taken from
         self._sqrt_w_col = self._sqrt_w[:, None]  # (n_obj, 1) view
         self._diag = np.einsum("ii->i", self.problem.H)  # writable view of diag(H)
         self._obj_views: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
@@ -561,7 +562,8 @@ class QpAssembler:
         """Read the records: adopt replaced arrays, scale the objective rows, copy the
         constraint rows and bounds into :attr:`problem` (all of :meth:`assemble` but H and g).
 
-        Afterwards :attr:`stacked_objective` holds :math:`(\\bar A, \\bar b)`.
+        Afterwards :attr:`stacked_objective` holds :math:`(\\bar A, \\bar b)`. The weights'
+        check and square roots are redone only when the stacked weights changed (bytewise).
 
         Args:
             constraints: also copy the equality and inequality rows and the bounds into
@@ -574,9 +576,12 @@ class QpAssembler:
         self._readopt()
         sqrt_w = self._sqrt_w
         if sqrt_w.size:
-            if np.count_nonzero(np.less(self._w_obj, 0.0, out=self._negative)):
-                self._raise_negative_weight()
-            np.sqrt(self._w_obj, out=sqrt_w)
+            weights = self._w_obj.tobytes()
+            if weights != self._sqrt_from:  # the weights changed: checked, and their roots
+                if np.count_nonzero(np.less(self._w_obj, 0.0, out=self._negative)):
+                    self._raise_negative_weight()
+                np.sqrt(self._w_obj, out=sqrt_w)
+                self._sqrt_from = weights
             np.multiply(self._A_obj, self._sqrt_w_col, out=self._A_bar)
             np.multiply(self._b_obj, sqrt_w, out=self._b_bar)
         if constraints:

@@ -521,7 +521,8 @@ def _facet_rows(points: list[list[float]], simplices: list[list[int]]) -> list[l
 
     Triangle (a, b, c): :math:`n = (b - a) \\times (c - a) / \\lVert\\cdot\\rVert`,
     :math:`b = -n \\cdot a`, both negated when the points' mean lies outside (the outward
-    orientation)."""
+    orientation). A refresh whose triangulation flipped (most of them) is found at the first
+    triangle that fails, before the others are built."""
     count = len(points)
     mx = sum(p[0] for p in points) / count
     my = sum(p[1] for p in points) / count
@@ -533,6 +534,8 @@ def _facet_rows(points: list[list[float]], simplices: list[list[int]]) -> list[l
         wx, wy, wz = cx - ax, cy - ay, cz - az
         nx, ny, nz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
         norm = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if not norm > 0.0:  # a flat triangle: no plane to keep
+            return None
         nx, ny, nz = nx / norm, ny / norm, nz / norm
         offset = -(nx * ax + ny * ay + nz * az)
         if nx * mx + ny * my + nz * mz + offset > 0.0:

@@ -67,24 +67,25 @@ class SupportGeometry:
     facet_index: list[list[int]] | None = None
 
     @cached_property
-    def alpha_facets(self) -> np.ndarray | None:
-        """Facets (m, 4) of the realisable (COP, α₀) set in double support (eq. 1), else None;
-        computed on first use (only ``alpha_split`` reads them), from the kept triangles when
-        they still bound the set, else from a fresh hull."""
+    def alpha_facet_rows(self) -> list[list[float]] | None:
+        """Facets ``[n_x, n_y, n_α, b]`` of the realisable (COP, α₀) set in double support
+        (eq. 1) as rows of Python floats (for :func:`alpha_interval_xy`), else None; computed on
+        first use (the closed-loop α and ``alpha_split`` read them), from the kept triangles
+        when they still bound the set, else from a fresh hull."""
         if len(self.stance) != 2 or not all(self.stance):
             return None
         if self.facet_index is not None:
             rows = _facet_rows(_lifted(self.soles_inner), self.facet_index)
             if rows is not None:
-                return np.array(rows)
-        return alpha_facets(*self.soles_inner)
+                return rows
+        facets = alpha_facets(*self.soles_inner)
+        return None if facets is None else facets.tolist()  # type: ignore[no-any-return]
 
     @cached_property
-    def alpha_facet_rows(self) -> list[list[float]] | None:
-        """:attr:`alpha_facets` as rows ``[n_x, n_y, n_α, b]`` of Python floats (for
-        :func:`alpha_interval_xy`), or None."""
-        facets = self.alpha_facets
-        return None if facets is None else facets.tolist()
+    def alpha_facets(self) -> np.ndarray | None:
+        """:attr:`alpha_facet_rows` as an array (m, 4), or None."""
+        rows = self.alpha_facet_rows
+        return None if rows is None else np.array(rows)
 
 
 def alpha_facets(sole0: ConvexPolygon, sole1: ConvexPolygon) -> np.ndarray | None:

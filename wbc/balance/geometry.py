@@ -493,14 +493,14 @@ class GeometryCache:
         soles_inner = tuple(
             ConvexPolygon.with_normals(np.array(v), n) for v, n in zip(inner, normals, strict=True)
         )
-        sp = ConvexPolygon(np.array(sp_vertices))
+        sp = ConvexPolygon.from_rows(sp_vertices)
         self.current = SupportGeometry(
             stance=stance,
             corners_xy=corners,
             sp=sp,
             sz=stability_zone(sp, self.sz_ratio),
             soles_inner=soles_inner,
-            sp_inner=ConvexPolygon(np.array(inner_vertices)),
+            sp_inner=ConvexPolygon.from_rows(inner_vertices),
             facet_index=self._facet_index,
         )
         self.refreshes += 1

@@ -143,6 +143,24 @@ class ConvexPolygon:
         )
         return polygon
 
+    @classmethod
+    def from_rows(cls, vertex_rows: Sequence[Sequence[float]]) -> ConvexPolygon:
+        """A proper CCW polygon (n ≥ 3) from its vertices as (x, y) rows of Python floats, its
+        :attr:`edge_rows` and half-plane rows computed now from those rows in one pass (the
+        values the properties give, without reading the vertices back from the array)."""
+        polygon = cls(np.array(vertex_rows))
+        edges, halfplanes = [], []
+        for (ax, ay), (bx, by) in zip(vertex_rows, [*vertex_rows[1:], vertex_rows[0]], strict=True):
+            abx, aby = bx - ax, by - ay
+            squared = abx * abx + aby * aby
+            edges.append((ax, ay, abx, aby, 1.0 / max(squared, 1e-300)))
+            length = math.sqrt(squared)
+            nx, ny = -aby / length, abx / length
+            halfplanes.append((nx, ny, nx * ax + ny * ay))
+        polygon.__dict__["edge_rows"] = tuple(edges)  # the cached_properties' slots
+        polygon.__dict__["_halfplane_rows"] = tuple(halfplanes)
+        return polygon
+
     # --- queries -------------------------------------------------------------------------------
     # The queries run on every control tick on polygons of a handful of vertices: they loop over
     # the edges in Python floats (the rows below, built once per polygon), which for n ≤ 8 is
@@ -312,7 +330,7 @@ class ConvexPolygon:
             return ConvexPolygon(c + ratio * (self.vertices - c))
         cx, cy = self._centroid_xy()
         scaled = [(cx + ratio * (x - cx), cy + ratio * (y - cy)) for x, y in self.vertices.tolist()]
-        return ConvexPolygon(np.array(scaled))
+        return ConvexPolygon.from_rows(scaled)
 
 
 def as_xy(p: np.ndarray | Sequence[float]) -> tuple[float, float]:

@@ -446,7 +446,7 @@ class GeometryCache:
         assert current is not None
         inner, normals = inner_soles_and_normals(corners.tolist(), self.cop_margin)
         soles_inner = tuple(
-            kept if stance else ConvexPolygon.with_normals(np.array(v), n)
+            kept if stance else ConvexPolygon.with_normals(v, n)
             for kept, stance, v, n in zip(current.soles_inner, on, inner, normals, strict=True)
         )
         kept_corners = np.where(on[:, None, None], current.corners_xy, corners)
@@ -491,7 +491,7 @@ class GeometryCache:
         if not (_is_hull(sp_vertices, points) and _is_hull(inner_vertices, inner_points)):
             return None
         soles_inner = tuple(
-            ConvexPolygon.with_normals(np.array(v), n) for v, n in zip(inner, normals, strict=True)
+            ConvexPolygon.with_normals(v, n) for v, n in zip(inner, normals, strict=True)
         )
         sp = ConvexPolygon.from_rows(sp_vertices)
         self.current = SupportGeometry(

@@ -130,16 +130,22 @@ class ConvexPolygon:
 
     @classmethod
     def with_normals(
-        cls, vertices: np.ndarray, normals: np.ndarray | Sequence[Sequence[float]]
+        cls,
+        vertices: np.ndarray | Sequence[Sequence[float]],
+        normals: np.ndarray | Sequence[Sequence[float]],
     ) -> ConvexPolygon:
         """A proper CCW polygon whose inward unit edge normals (n, 2) are already known (edge i
         from vertex i to i + 1), e.g. a sole shrunk by a margin, whose edges keep their
-        directions: :attr:`halfplanes` is then not recomputed."""
-        polygon = cls(vertices)
+        directions: :attr:`halfplanes` is then not recomputed. The vertices (n, 2) as an array
+        or as (x, y) rows of Python floats."""
+        if isinstance(vertices, np.ndarray):
+            polygon, vertex_rows = cls(vertices), vertices.tolist()
+        else:
+            polygon, vertex_rows = cls(np.array(vertices)), vertices
         rows = normals.tolist() if isinstance(normals, np.ndarray) else normals
         polygon.__dict__["_halfplane_rows"] = tuple(  # the cached_property's slot
             (nx, ny, nx * vx + ny * vy)
-            for (nx, ny), (vx, vy) in zip(rows, vertices.tolist(), strict=True)
+            for (nx, ny), (vx, vy) in zip(rows, vertex_rows, strict=True)
         )
         return polygon
 

@@ -53,8 +53,9 @@ class SupportGeometry:
         sp: support polygon; sz: stability zone (SP scaled by the SZ ratio about its centroid).
         soles_inner: each sole polygon shrunk by the COP margin.
         sp_inner: hull of the stance feet's ``soles_inner``.
-        facet_index: triangles (m, 3) of the realisable (COP, α₀) set's hull, kept from the
-            phase's build, or None to build the hull when :attr:`alpha_facets` is first read.
+        facet_index: triangles (vertex index triples) of the realisable (COP, α₀) set's hull,
+            kept from the phase's build, or None to build the hull when :attr:`alpha_facets`
+            is first read.
     """
 
     stance: tuple[bool, ...]
@@ -63,27 +64,28 @@ class SupportGeometry:
     sz: ConvexPolygon
     soles_inner: tuple[ConvexPolygon, ...]
     sp_inner: ConvexPolygon
-    facet_index: np.ndarray | None = None
-
-    @cached_property
-    def alpha_facets(self) -> np.ndarray | None:
-        """Facets (m, 4) of the realisable (COP, α₀) set in double support (eq. 1), else None;
-        computed on first use (only ``alpha_split`` reads them), from the kept triangles when
-        they still bound the set, else from a fresh hull."""
-        if len(self.stance) != 2 or not all(self.stance):
-            return None
-        if self.facet_index is not None:
-            facets = _facets(_lifted(self.soles_inner), self.facet_index)
-            if facets is not None:
-                return facets
-        return alpha_facets(*self.soles_inner)
+    facet_index: list[list[int]] | None = None
 
     @cached_property
     def alpha_facet_rows(self) -> list[list[float]] | None:
-        """:attr:`alpha_facets` as rows ``[n_x, n_y, n_α, b]`` of Python floats (for
-        :func:`alpha_interval_xy`), or None."""
-        facets = self.alpha_facets
-        return None if facets is None else facets.tolist()
+        """Facets ``[n_x, n_y, n_α, b]`` of the realisable (COP, α₀) set in double support
+        (eq. 1) as rows of Python floats (for :func:`alpha_interval_xy`), else None; computed on
+        first use (the closed-loop α and ``alpha_split`` read them), from the kept triangles
+        when they still bound the set, else from a fresh hull."""
+        if len(self.stance) != 2 or not all(self.stance):
+            return None
+        if self.facet_index is not None:
+            rows = _facet_rows(_lifted(self.soles_inner), self.facet_index)
+            if rows is not None:
+                return rows
+        facets = alpha_facets(*self.soles_inner)
+        return None if facets is None else facets.tolist()  # type: ignore[no-any-return]
+
+    @cached_property
+    def alpha_facets(self) -> np.ndarray | None:
+        """:attr:`alpha_facet_rows` as an array (m, 4), or None."""
+        rows = self.alpha_facet_rows
+        return None if rows is None else np.array(rows)
 
 
 def alpha_facets(sole0: ConvexPolygon, sole1: ConvexPolygon) -> np.ndarray | None:
@@ -404,7 +406,7 @@ class GeometryCache:
         self.refreshes = 0  # coordinate refreshes on the kept structure
         self._sp_index: list[int] | None = None
         self._inner_index: list[int] | None = None
-        self._facet_index: np.ndarray | None = None
+        self._facet_index: list[list[int]] | None = None
 
     def reset(self) -> None:
         """Forget the cached geometry."""
@@ -444,7 +446,7 @@ class GeometryCache:
         assert current is not None
         inner, normals = inner_soles_and_normals(corners.tolist(), self.cop_margin)
         soles_inner = tuple(
-            kept if stance else ConvexPolygon.with_normals(np.array(v), n)
+            kept if stance else ConvexPolygon.with_normals(v, n)
             for kept, stance, v, n in zip(current.soles_inner, on, inner, normals, strict=True)
         )
         kept_corners = np.where(on[:, None, None], current.corners_xy, corners)
@@ -467,7 +469,8 @@ class GeometryCache:
         self._facet_index = None
         if len(stance) == 2 and all(stance):
             try:
-                self._facet_index = np.asarray(ConvexHull(_lifted(geometry.soles_inner)).simplices)
+                lifted = np.array(_lifted(geometry.soles_inner))
+                self._facet_index = np.asarray(ConvexHull(lifted).simplices).tolist()
             except QhullError:
                 self._facet_index = None
         self.current = geometry
@@ -488,44 +491,58 @@ class GeometryCache:
         if not (_is_hull(sp_vertices, points) and _is_hull(inner_vertices, inner_points)):
             return None
         soles_inner = tuple(
-            ConvexPolygon.with_normals(np.array(v), n) for v, n in zip(inner, normals, strict=True)
+            ConvexPolygon.with_normals(v, n) for v, n in zip(inner, normals, strict=True)
         )
-        sp = ConvexPolygon(np.array(sp_vertices))
+        sp = ConvexPolygon.from_rows(sp_vertices)
         self.current = SupportGeometry(
             stance=stance,
             corners_xy=corners,
             sp=sp,
             sz=stability_zone(sp, self.sz_ratio),
             soles_inner=soles_inner,
-            sp_inner=ConvexPolygon(np.array(inner_vertices)),
+            sp_inner=ConvexPolygon.from_rows(inner_vertices),
             facet_index=self._facet_index,
         )
         self.refreshes += 1
         return self.current
 
 
-def _lifted(soles: Sequence[ConvexPolygon]) -> np.ndarray:
-    """Sole 0's vertices at height 1 and sole 1's at 0 (the (x, α₀) points of eq. 1)."""
-    v0, v1 = soles[0].vertices, soles[1].vertices
-    return np.vstack(
-        [np.column_stack([v0, np.ones(len(v0))]), np.column_stack([v1, np.zeros(len(v1))])]
-    )
+def _lifted(soles: Sequence[ConvexPolygon]) -> list[list[float]]:
+    """Sole 0's vertices at height 1 and sole 1's at 0 (the (x, α₀) points of eq. 1), as rows
+    (x, y, α₀) of Python floats."""
+    return [[x, y, 1.0] for x, y in soles[0].vertices.tolist()] + [
+        [x, y, 0.0] for x, y in soles[1].vertices.tolist()
+    ]
 
 
-def _facets(points: np.ndarray, simplices: np.ndarray) -> np.ndarray | None:
-    """Outward facet equations (m, 4) of the kept triangles at ``points``, or None when they no
-    longer bound every point (the hull's structure changed)."""
-    a, b, c = points[simplices[:, 0]], points[simplices[:, 1]], points[simplices[:, 2]]
-    u, w = b - a, c - a
-    normals = u[:, _YZX] * w[:, _ZXY] - u[:, _ZXY] * w[:, _YZX]  # u × w
-    normals /= np.sqrt(np.sum(normals * normals, axis=1, keepdims=True))
-    offsets = -np.sum(normals * a, axis=1)
-    flip = np.where(normals @ points.mean(axis=0) + offsets > 0.0, -1.0, 1.0)  # outward
-    facets = np.column_stack([normals, offsets]) * flip[:, None]
-    if float((points @ facets[:, :3].T + facets[:, 3]).max()) > 1e-9:
-        return None
-    return facets
+def _facet_rows(points: list[list[float]], simplices: list[list[int]]) -> list[list[float]] | None:
+    """Outward facet equations ``[n_x, n_y, n_α, b]`` of the kept triangles at ``points``
+    (rows (x, y, α₀) of Python floats), or None as soon as one of them no longer bounds every
+    point by 1e-9 (the hull's structure changed).
 
-
-_YZX = np.array([1, 2, 0])
-_ZXY = np.array([2, 0, 1])
+    Triangle (a, b, c): :math:`n = (b - a) \\times (c - a) / \\lVert\\cdot\\rVert`,
+    :math:`b = -n \\cdot a`, both negated when the points' mean lies outside (the outward
+    orientation). A refresh whose triangulation flipped (most of them) is found at the first
+    triangle that fails, before the others are built."""
+    count = len(points)
+    mx = sum(p[0] for p in points) / count
+    my = sum(p[1] for p in points) / count
+    mz = sum(p[2] for p in points) / count
+    rows = []
+    for i, j, k in simplices:
+        (ax, ay, az), (bx, by, bz), (cx, cy, cz) = points[i], points[j], points[k]
+        ux, uy, uz = bx - ax, by - ay, bz - az
+        wx, wy, wz = cx - ax, cy - ay, cz - az
+        nx, ny, nz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
+        norm = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if not norm > 0.0:  # a flat triangle: no plane to keep
+            return None
+        nx, ny, nz = nx / norm, ny / norm, nz / norm
+        offset = -(nx * ax + ny * ay + nz * az)
+        if nx * mx + ny * my + nz * mz + offset > 0.0:
+            nx, ny, nz, offset = -nx, -ny, -nz, -offset
+        for px, py, pz in points:
+            if nx * px + ny * py + nz * pz + offset > 1e-9:
+                return None
+        rows.append([nx, ny, nz, offset])
+    return rows

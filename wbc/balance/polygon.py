@@ -130,17 +130,41 @@ class ConvexPolygon:
 
     @classmethod
     def with_normals(
-        cls, vertices: np.ndarray, normals: np.ndarray | Sequence[Sequence[float]]
+        cls,
+        vertices: np.ndarray | Sequence[Sequence[float]],
+        normals: np.ndarray | Sequence[Sequence[float]],
     ) -> ConvexPolygon:
         """A proper CCW polygon whose inward unit edge normals (n, 2) are already known (edge i
         from vertex i to i + 1), e.g. a sole shrunk by a margin, whose edges keep their
-        directions: :attr:`halfplanes` is then not recomputed."""
-        polygon = cls(vertices)
+        directions: :attr:`halfplanes` is then not recomputed. The vertices (n, 2) as an array
+        or as (x, y) rows of Python floats."""
+        if isinstance(vertices, np.ndarray):
+            polygon, vertex_rows = cls(vertices), vertices.tolist()
+        else:
+            polygon, vertex_rows = cls(np.array(vertices)), vertices
         rows = normals.tolist() if isinstance(normals, np.ndarray) else normals
         polygon.__dict__["_halfplane_rows"] = tuple(  # the cached_property's slot
             (nx, ny, nx * vx + ny * vy)
-            for (nx, ny), (vx, vy) in zip(rows, vertices.tolist(), strict=True)
+            for (nx, ny), (vx, vy) in zip(rows, vertex_rows, strict=True)
         )
+        return polygon
+
+    @classmethod
+    def from_rows(cls, vertex_rows: Sequence[Sequence[float]]) -> ConvexPolygon:
+        """A proper CCW polygon (n ≥ 3) from its vertices as (x, y) rows of Python floats, its
+        :attr:`edge_rows` and half-plane rows computed now from those rows in one pass (the
+        values the properties give, without reading the vertices back from the array)."""
+        polygon = cls(np.array(vertex_rows))
+        edges, halfplanes = [], []
+        for (ax, ay), (bx, by) in zip(vertex_rows, [*vertex_rows[1:], vertex_rows[0]], strict=True):
+            abx, aby = bx - ax, by - ay
+            squared = abx * abx + aby * aby
+            edges.append((ax, ay, abx, aby, 1.0 / max(squared, 1e-300)))
+            length = math.sqrt(squared)
+            nx, ny = -aby / length, abx / length
+            halfplanes.append((nx, ny, nx * ax + ny * ay))
+        polygon.__dict__["edge_rows"] = tuple(edges)  # the cached_properties' slots
+        polygon.__dict__["_halfplane_rows"] = tuple(halfplanes)
         return polygon
 
     # --- queries -------------------------------------------------------------------------------
@@ -312,7 +336,7 @@ class ConvexPolygon:
             return ConvexPolygon(c + ratio * (self.vertices - c))
         cx, cy = self._centroid_xy()
         scaled = [(cx + ratio * (x - cx), cy + ratio * (y - cy)) for x, y in self.vertices.tolist()]
-        return ConvexPolygon(np.array(scaled))
+        return ConvexPolygon.from_rows(scaled)
 
 
 def as_xy(p: np.ndarray | Sequence[float]) -> tuple[float, float]:

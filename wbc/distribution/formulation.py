@@ -55,7 +55,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Literal, TypeVar
 
@@ -243,7 +243,14 @@ class InverseDynamicsFormulation:
         self._released: list[slice] = [self.layout.wrench(i) for i in range(len(self.sole_frames))]
         self._dynamics_flags: tuple[bool, ...] = (False,) * len(self.sole_frames)
         self._hard_contacts: list[Contact] = []
+        # the assembler's weighted-objective flags, and the update methods of those tasks
+        self._weighted_flags: list[bool] | None = None
+        self._weighted_updates: list[Callable[[RobotModel], object]] = []
         self._x = np.zeros(self.layout.size)
+        # the result's blocks of x (the layout is fixed): τ, v̇, and the wrenches from w0 on
+        self._tau_block = self.layout.slice("tau")
+        self._dv_block = self.layout.slice("dv")
+        self._wrench_start = self.layout.wrench(0).start
         self.last_solution: Solution | HierarchySolution | None = None
 
     # --- building --------------------------------------------------------------------------
@@ -598,10 +605,17 @@ class InverseDynamicsFormulation:
                 placement = pin.SE3(ground_frame_of_sole(model, contact.foot), position)
                 contact.task.set_reference(placement)
                 contact.anchored = True
-        # A task with weight 0 adds nothing (its rows are scaled by 0): it is not updated.
-        for task, weighted in zip(self.tasks, assembler.weighted_objectives(), strict=True):
-            if weighted:
-                task.update(model)
+        # A task with weight 0 adds nothing (its rows are scaled by 0): it is not updated. The
+        # weighted tasks' update methods are listed again only when the flags list is a new one
+        # (the assembler makes a new list when the weights change).
+        weighted = assembler.weighted_objectives()
+        if weighted is not self._weighted_flags:
+            self._weighted_updates = [
+                task.update for task, on in zip(self.tasks, weighted, strict=True) if on
+            ]
+            self._weighted_flags = weighted
+        for update in self._weighted_updates:
+            update(model)
         for contact in self._hard_contacts:
             if contact.in_stance:
                 contact.task.update(model)
@@ -670,12 +684,10 @@ class InverseDynamicsFormulation:
                 )
         x = solution.x
         self._x[:] = x
-        layout = self.layout
-        wrench_start = layout.wrench(0).start
         return InverseDynamicsResult(
-            tau=x[layout.slice("tau")].copy(),
-            dv=x[layout.slice("dv")].copy(),
-            wrench_feet_world=x[wrench_start:].reshape(-1, 6).copy(),
+            tau=x[self._tau_block].copy(),
+            dv=x[self._dv_block].copy(),
+            wrench_feet_world=x[self._wrench_start :].reshape(-1, 6).copy(),
             solution=solution,
             # "solver": the solver's own call(s), within "solve" (the rest: checks, copies)
             timings={

@@ -746,7 +746,7 @@ class DaqpBackend(QpBackend):
             # over those few rows (at most n; 0-9 on the controller's QPs) costs less than the
             # six whole-array NumPy calls of the same test.
             lam = self._last.raw
-            for i in np.flatnonzero(lam[: n + mi]).tolist():
+            for i in lam[: n + mi].nonzero()[0].tolist():
                 if lam[i] > 0.0:
                     if bu[i] < _DAQP_INF:
                         mutable[i] = _DAQP_ACTIVE

@@ -192,6 +192,7 @@ class WrenchQp:
         update_cones(self.cones, self.cone, model, balance, contacts)
         A = self.wrench.A
         stance = contacts.stance
+        arms = (model.sole_positions - com).tolist()  # o_i - c per sole (n_soles, 3) [m]
         for i, on in enumerate(stance):
             block = self._blocks[i]
             if on:
@@ -199,7 +200,7 @@ class WrenchQp:
                 if not self._in_total[i]:
                     G[:] = np.eye(6)
                     self._in_total[i] = True
-                rx, ry, rz = (model.sole_placements_world[i].translation - com).tolist()
+                rx, ry, rz = arms[i]
                 G[3, 1], G[3, 2], G[4, 0] = -rz, ry, rz  # [o_i - c]x
                 G[4, 2], G[5, 0], G[5, 1] = -rx, -ry, rx
             elif self._in_total[i]:  # out of the total: the regularisation holds it at 0

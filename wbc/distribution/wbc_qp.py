@@ -153,8 +153,9 @@ class WbcQp:
     ) -> np.ndarray:
         """The stance, the COM, COP and wrench references of this tick (see :meth:`compute`);
         returns the α of the feet (n_feet,) [-], 0 for a swing foot."""
-        g = balance.omega0**2 * float(balance.com[2])  # the layer's g: ω0² = g / z
-        weight = model.mass * balance.omega0**2 * float(balance.com[2])  # m g, as update_cones
+        omega2, z = balance.omega0**2, float(balance.com[2])
+        g = omega2 * z  # the layer's g: ω0² = g / z
+        weight = model.mass * omega2 * z  # m g, as update_cones
         f_min = stance_min_force(self.cone, weight, contacts)
         w_act = balance.w_act
         f_max = stance_max_forces(self.cone, balance.alpha, float(w_act[2]), f_min, contacts)
@@ -168,9 +169,10 @@ class WbcQp:
         self.com.set_reference(acceleration=acceleration)
         self.cop.set_reference(balance.cop_d)
         alpha = np.array(balance.alpha, dtype=float)
-        for foot, on in enumerate(contacts.stance):
-            if not on:
-                alpha[foot] = 0.0  # a swing foot carries nothing
+        if not all(contacts.stance):
+            for foot, on in enumerate(contacts.stance):
+                if not on:
+                    alpha[foot] = 0.0  # a swing foot carries nothing
         np.multiply(alpha[:, None], w_act[:3], out=self._reference_forces)  # α_i F_act
         self.wrench_regularization.set_reference(self._wrench_reference)
         return alpha

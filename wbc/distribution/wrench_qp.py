@@ -91,7 +91,7 @@ def wrench_about_point_matrix(origin: np.ndarray, point: np.ndarray) -> np.ndarr
 def vertical_shares(wrenches: np.ndarray, fallback: np.ndarray) -> np.ndarray:
     """Each foot's share of the total vertical force (n,), or ``fallback`` with no load."""
     fz = wrenches[:, 2]
-    total = float(fz.sum())
+    total = sum(fz.tolist())  # on Python floats (for two feet the same sum as NumPy's)
     return fz / total if total > 0.0 else fallback
 
 

@@ -21,7 +21,7 @@ import numpy as np
 import quadprog
 
 from wbc.balance.geometry import alpha_facets, alpha_interval
-from wbc.balance.polygon import ConvexPolygon
+from wbc.balance.polygon import ConvexPolygon, as_xy
 
 __all__ = [
     "allocate_cops",
@@ -78,14 +78,16 @@ def allocate_cops_xy(
     soles: Sequence[ConvexPolygon],
     regularization: float = 1e-10,
 ) -> list[list[float]]:
-    """:func:`allocate_cops` as one ``[x, y]`` list of Python floats per sole [m]."""
-    target = np.asarray(target, float)
-    nearest = [sole.project(target).tolist() for sole in soles]
-    loaded = [i for i, a in enumerate(alpha) if a > 1e-9 and not soles[i].is_degenerate]
+    """:func:`allocate_cops` as one ``[x, y]`` list of Python floats per sole [m] (the
+    projections on Python floats, the QP's constraints kept from the last call with the same
+    soles: :func:`_sole_constraints`)."""
+    tx, ty = as_xy(target)
+    nearest = [list(sole.project_xy(tx, ty)) for sole in soles]
+    shares_all = alpha.tolist() if isinstance(alpha, np.ndarray) else [float(a) for a in alpha]
+    loaded = [i for i, a in enumerate(shares_all) if a > 1e-9 and not soles[i].is_degenerate]
     if not loaded:
         return nearest
-    shares = [float(alpha[i]) for i in loaded]
-    tx, ty = target.tolist()
+    shares = [shares_all[i] for i in loaded]
     eps = regularization
     if len(loaded) == 1:
         i, share = loaded[0], shares[0]
@@ -93,33 +95,52 @@ def allocate_cops_xy(
             return nearest
         nx, ny = nearest[i]
         scale = share * share + eps
-        point = np.array([(share * tx + eps * nx) / scale, (share * ty + eps * ny) / scale])
-        nearest[i] = soles[i].project(point).tolist()
+        nearest[i] = list(
+            soles[i].project_xy((share * tx + eps * nx) / scale, (share * ty + eps * ny) / scale)
+        )
         return nearest
     # P = (s sᵀ) ⊗ I₂ + ε I and a = s ⊗ p^d + ε Π(p^d), entry by entry; C = blockdiag(N_iᵀ).
-    k = len(loaded)
-    hessian = [[0.0] * (2 * k) for _ in range(2 * k)]
+    hessian = []
     linear = []
     for j, (i, share_j) in enumerate(zip(loaded, shares, strict=True)):
-        for m, share_m in enumerate(shares):
-            entry = share_j * share_m + (eps if m == j else 0.0)
-            hessian[2 * j][2 * m] = hessian[2 * j + 1][2 * m + 1] = entry
+        row = [share_j * share_m + (eps if m == j else 0.0) for m, share_m in enumerate(shares)]
+        hessian.append([value for entry in row for value in (entry, 0.0)])
+        hessian.append([value for entry in row for value in (0.0, entry)])
         nx, ny = nearest[i]
         linear += [share_j * tx + eps * nx, share_j * ty + eps * ny]
-    planes = [soles[i].halfplanes for i in loaded]
-    constraints = np.zeros((2 * k, sum(len(c) for _, c in planes)))
+    constraints, offsets = _sole_constraints(tuple(soles[i] for i in loaded))
+    try:
+        x = quadprog.solve_qp(np.array(hessian), np.array(linear), constraints, offsets)[0]
+    except ValueError:  # pragma: no cover - the feasible set is never empty
+        return nearest
+    solution = x.tolist()
+    for j, i in enumerate(loaded):  # exact inside (round-off)
+        nearest[i] = list(soles[i].project_xy(solution[2 * j], solution[2 * j + 1]))
+    return nearest
+
+
+#: The last loaded soles and their QP constraints (one entry: a phase's inner soles are the same
+#: objects tick after tick; held here, so compared by identity).
+_last_constraints: list[tuple[tuple[ConvexPolygon, ...], np.ndarray, np.ndarray]] = []
+
+
+def _sole_constraints(soles: tuple[ConvexPolygon, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """The constraints :math:`C^T p \\ge b` of the stacked COPs in the soles: C (2 n, m) the
+    block diagonal of the soles' :math:`N_i^T`, b (m,) their offsets :math:`c_i` (kept for the
+    next call with the same soles: quadprog reads them only, and it takes no read-only arrays)."""
+    if _last_constraints:
+        kept, constraints, offsets = _last_constraints[0]
+        if len(kept) == len(soles) and all(a is b for a, b in zip(kept, soles, strict=True)):
+            return constraints, offsets
+    planes = [sole.halfplanes for sole in soles]
+    constraints = np.zeros((2 * len(soles), sum(len(c) for _, c in planes)))
     column = 0
     for j, (normals, _) in enumerate(planes):
         constraints[2 * j : 2 * j + 2, column : column + len(normals)] = normals.T
         column += len(normals)
     offsets = np.concatenate([c for _, c in planes])
-    try:
-        x = quadprog.solve_qp(np.array(hessian), np.array(linear), constraints, offsets)[0]
-    except ValueError:  # pragma: no cover - the feasible set is never empty
-        return nearest
-    for j, i in enumerate(loaded):
-        nearest[i] = soles[i].project(x[2 * j : 2 * j + 2]).tolist()  # exact inside (round-off)
-    return nearest
+    _last_constraints[:] = [(soles, constraints, offsets)]
+    return constraints, offsets
 
 
 def realizable_alpha_range(

@@ -31,14 +31,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wbc.balance.contact_plan import ContactPlan, Phase
-from wbc.balance.geometry import alpha_interval
+from wbc.balance.geometry import alpha_interval_xy
 from wbc.balance.layer import BalanceOutput
 from wbc.balance.polygon import ConvexPolygon
 from wbc.config.tasks import SwingFootTaskParams
 from wbc.distribution.contact_dynamics import ContactTorqueMap
 from wbc.distribution.cop_allocation import (
     allocate_cops_xy,
-    cop_of_wrench,
     cop_of_wrench_xy,
     realizable_alpha_range,
 )
@@ -109,13 +108,14 @@ class AlphaSplit:
             and all(stance)
         ):
             inner = balance.sp_inner if balance.sp_inner is not None else balance.sp
-            target = inner.project(cop_of_wrench(balance.w_act, model.com))
+            target_x, target_y = inner.project_xy(*cop_of_wrench_xy(balance.w_act, model.com))
             geometry = balance.geometry
-            interval = (
-                alpha_interval(geometry.alpha_facets, target)
-                if geometry is not None
-                else realizable_alpha_range(target, soles[0], soles[1])
-            )
+            if geometry is None:
+                target = np.array((target_x, target_y))
+                interval = realizable_alpha_range(target, soles[0], soles[1])
+            else:
+                facets = geometry.alpha_facet_rows
+                interval = None if facets is None else alpha_interval_xy(facets, target_x, target_y)
             if interval is not None:
                 alpha[0] = min(interval[1], max(interval[0], alpha[0]))
             # Keep a load on both feet in double support: an unloaded stance foot has no

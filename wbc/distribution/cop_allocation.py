@@ -99,18 +99,20 @@ def allocate_cops_xy(
             soles[i].project_xy((share * tx + eps * nx) / scale, (share * ty + eps * ny) / scale)
         )
         return nearest
-    # P = (s sᵀ) ⊗ I₂ + ε I and a = s ⊗ p^d + ε Π(p^d), entry by entry; C = blockdiag(N_iᵀ).
-    hessian = []
+    # P = (s sᵀ + ε I) ⊗ I₂ and a = s ⊗ p^d + ε Π(p^d); C = blockdiag(N_iᵀ) (_sole_constraints).
+    k = len(loaded)
+    outer = [[share_j * share_m for share_m in shares] for share_j in shares]  # s sᵀ
     linear = []
     for j, (i, share_j) in enumerate(zip(loaded, shares, strict=True)):
-        row = [share_j * share_m + (eps if m == j else 0.0) for m, share_m in enumerate(shares)]
-        hessian.append([value for entry in row for value in (entry, 0.0)])
-        hessian.append([value for entry in row for value in (0.0, entry)])
+        outer[j][j] += eps
         nx, ny = nearest[i]
         linear += [share_j * tx + eps * nx, share_j * ty + eps * ny]
+    hessian = np.zeros((2 * k, 2 * k))
+    hessian[0::2, 0::2] = outer  # the x rows and columns
+    hessian[1::2, 1::2] = outer  # the y ones
     constraints, offsets = _sole_constraints(tuple(soles[i] for i in loaded))
     try:
-        x = quadprog.solve_qp(np.array(hessian), np.array(linear), constraints, offsets)[0]
+        x = quadprog.solve_qp(hessian, np.array(linear), constraints, offsets)[0]
     except ValueError:  # pragma: no cover - the feasible set is never empty
         return nearest
     solution = x.tolist()

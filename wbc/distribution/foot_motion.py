@@ -13,12 +13,13 @@ desired classical sole acceleration (6,), LOCAL_WORLD_ALIGNED —
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
 from wbc.balance.contact_plan import ContactPlan
 from wbc.model.robot_model import RobotModel
-from wbc.tasks.foot_acceleration import FootGains, foot_acceleration
+from wbc.tasks.foot_acceleration import FootGains, foot_acceleration_values
 
 __all__ = ["STANCE_HOLD_GAINS", "desired_foot_accelerations"]
 
@@ -26,25 +27,44 @@ STANCE_HOLD_GAINS = FootGains(kp=100.0, kd=20.0, kp_rot=100.0, kd_rot=20.0)
 """Stance-foot drift correction of the Jacobian-map strategies [1/s², 1/s] (alpha_split,
 wrench_qp)."""
 
-_ZERO = np.zeros(3)  # the hold's target velocity and acceleration
-_ZERO.flags.writeable = False
+_AT_REST = (0.0, 0.0, 0.0)  # the hold's target velocity and acceleration
+_NONE = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # a foot neither in stance nor swinging
 
 
 def desired_foot_accelerations(
     model: RobotModel, contacts: ContactPlan, hold_gains: FootGains, swing_gains: FootGains
 ) -> np.ndarray:
     """Desired sole accelerations (n_feet, 6) [m/s², rad/s²] (see module docstring)."""
-    accelerations = np.zeros((len(contacts.stance), 6))
+    rows: list[Sequence[float]] = []
     swing = contacts.swing
+    anchors = contacts.anchors
     for i, on in enumerate(contacts.stance):
         if on:
             rotation = model.sole_rotations[i]
             yaw = math.atan2(rotation[1, 0], rotation[0, 0])
-            anchors = contacts.anchors
             anchor = anchors[i] if anchors is not None else model.sole_positions[i]
-            accelerations[i] = foot_acceleration(model, i, anchor, _ZERO, _ZERO, yaw, hold_gains)
-        elif swing is not None and swing.foot == i:
-            accelerations[i] = foot_acceleration(
-                model, i, swing.position, swing.velocity, swing.acceleration, swing.yaw, swing_gains
+            rows.append(
+                foot_acceleration_values(
+                    model, i, _floats(anchor), _AT_REST, _AT_REST, yaw, hold_gains
+                )
             )
-    return accelerations
+        elif swing is not None and swing.foot == i:
+            rows.append(
+                foot_acceleration_values(
+                    model,
+                    i,
+                    _floats(swing.position),
+                    _floats(swing.velocity),
+                    _floats(swing.acceleration),
+                    swing.yaw,
+                    swing_gains,
+                )
+            )
+        else:
+            rows.append(_NONE)
+    return np.array(rows)
+
+
+def _floats(vector: np.ndarray) -> list[float]:
+    """A 3-vector as Python floats."""
+    return np.asarray(vector, float).tolist()  # type: ignore[no-any-return]

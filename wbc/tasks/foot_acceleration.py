@@ -12,6 +12,7 @@ term only corrects drift.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,7 +21,7 @@ import pinocchio as pin
 from wbc.config.tasks import SwingFootTaskParams
 from wbc.model.robot_model import RobotModel
 
-__all__ = ["FootGains", "foot_acceleration"]
+__all__ = ["FootGains", "foot_acceleration", "foot_acceleration_values"]
 
 
 @dataclass(frozen=True)
@@ -50,25 +51,47 @@ def foot_acceleration(
     gains: FootGains,
 ) -> np.ndarray:
     """Desired classical sole acceleration (6,) toward the target (see module docstring)."""
+    return np.array(
+        foot_acceleration_values(
+            model,
+            foot,
+            _floats(position),
+            _floats(velocity),
+            _floats(acceleration),
+            yaw,
+            gains,
+        )
+    )
+
+
+def foot_acceleration_values(
+    model: RobotModel,
+    foot: int,
+    position: Sequence[float],
+    velocity: Sequence[float],
+    acceleration: Sequence[float],
+    yaw: float,
+    gains: FootGains,
+) -> list[float]:
+    """:func:`foot_acceleration` on Python floats: the target's position [m], velocity [m/s]
+    and acceleration [m/s²] as three floats each, the six values as a list."""
     px, py, pz = model.sole_positions[foot].tolist()
     vx, vy, vz, wx, wy, wz = model.sole_twists[foot].tolist()
-    tx, ty, tz = _floats(position)
-    dx, dy, dz = _floats(velocity)
-    ax, ay, az = _floats(acceleration)
+    tx, ty, tz = position
+    dx, dy, dz = velocity
+    ax, ay, az = acceleration
     c, s = math.cos(yaw), math.sin(yaw)
     R_des = np.array((c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)).reshape(3, 3)
     ex, ey, ez = pin.log3(R_des @ model.sole_rotations[foot].T).tolist()
     kp, kd, kp_rot, kd_rot = gains.kp, gains.kd, gains.kp_rot, gains.kd_rot
-    return np.array(
-        [
-            ax + kp * (tx - px) + kd * (dx - vx),
-            ay + kp * (ty - py) + kd * (dy - vy),
-            az + kp * (tz - pz) + kd * (dz - vz),
-            kp_rot * ex - kd_rot * wx,
-            kp_rot * ey - kd_rot * wy,
-            kp_rot * ez - kd_rot * wz,
-        ]
-    )
+    return [
+        ax + kp * (tx - px) + kd * (dx - vx),
+        ay + kp * (ty - py) + kd * (dy - vy),
+        az + kp * (tz - pz) + kd * (dz - vz),
+        kp_rot * ex - kd_rot * wx,
+        kp_rot * ey - kd_rot * wy,
+        kp_rot * ez - kd_rot * wz,
+    ]
 
 
 def _floats(vector: np.ndarray) -> list[float]:

@@ -91,14 +91,8 @@ class SupportGeometry:
 def alpha_facets(sole0: ConvexPolygon, sole1: ConvexPolygon) -> np.ndarray | None:
     """Facets (m, 4) ``[n_x, n_y, n_α, b]`` of the hull of :math:`S_0 \\times \\{1\\}` and
     :math:`S_1 \\times \\{0\\}` (see module docstring); None if the hull is flat."""
-    points = np.vstack(
-        [
-            np.hstack([sole0.vertices, np.ones((len(sole0.vertices), 1))]),
-            np.hstack([sole1.vertices, np.zeros((len(sole1.vertices), 1))]),
-        ]
-    )
     try:
-        return np.asarray(ConvexHull(points).equations)
+        return np.asarray(ConvexHull(np.array(_lifted((sole0, sole1)))).equations)
     except QhullError:
         return None
 

@@ -9,6 +9,7 @@ quoted as CSV quotes them if they hold a comma, a quote or a line break.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from pathlib import Path
 from types import TracebackType
@@ -47,13 +48,38 @@ class Recorder:
         """Write one row; ``values`` in column order."""
         if len(values) != len(self.columns):
             raise ValueError(f"row has {len(values)} values for {len(self.columns)} columns")
+        # one write per row (line and newline together): an interruption leaves whole rows
         self._file.write(
-            ",".join(_text(v) if isinstance(v, str) else repr(float(v)) for v in values)
+            ",".join(_text(v) if isinstance(v, str) else repr(float(v)) for v in values) + "\n"
         )
-        self._file.write("\n")
         self.rows += 1
         first = values[0] if values else float("nan")
         self.last_t = float(first) if not isinstance(first, str) else float("nan")
+
+    def rows_on_disk(self) -> tuple[int, float]:
+        """(rows, first value of the last row) as the file holds them, once it is closed.
+
+        A Ctrl-C (or SIGTERM) that lands inside :meth:`append`, after its write and before its
+        count, leaves one row on disk that :attr:`rows` does not count; this reads the file's
+        last row and counts it then. The file is only read from its end (its last 64 KiB).
+        """
+        rows, last_t = self.rows, self.last_t
+        with self.path.open("rb") as f:
+            f.seek(0, 2)
+            size = f.tell()
+            f.seek(max(0, size - 65536))
+            tail = f.read().decode("utf-8", errors="replace")
+        last = tail.rstrip("\n").rsplit("\n", 1)[-1]
+        if size == 0 or last == ",".join(self.columns):
+            return rows, last_t  # the header alone
+        try:
+            t = float(last.split(",", 1)[0])
+        except ValueError:  # not a row this recorder wrote
+            return rows, last_t
+        same = t == last_t or (math.isnan(t) and math.isnan(last_t))
+        if rows == 0 or not same:
+            return rows + 1, t
+        return rows, last_t
 
     def close(self) -> None:
         """Flush and close the file."""

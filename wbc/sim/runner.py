@@ -545,9 +545,10 @@ def _interrupted(
     recorder: Recorder, log_path: Path, tick: int, ticks: int, period: float
 ) -> RunInterrupted:
     """What a Ctrl-C during the loop leaves: the rows flushed so far."""
-    rows = recorder.rows
+    recorder.close()
+    rows, last_t = recorder.rows_on_disk()
     if rows:
-        kept = f"{log_path} keeps the {rows} rows recorded (up to t = {recorder.last_t:.3f} s)"
+        kept = f"{log_path} keeps the {rows} rows recorded (up to t = {last_t:.3f} s)"
     else:
         kept = f"{log_path} holds its header and no row"
     return RunInterrupted(

@@ -60,7 +60,9 @@ class StepPlan:
         within_reach: eq. (7)'s prediction lies in the support polygon the clipped step makes
             (the hull of the support sole and the swing sole at ``step_location``); False: the
             step the box allows cannot capture the predicted ICP ("beyond reach"), and another
-            step will be needed, if any can (set by the layer, which knows the soles).
+            step will be needed, if any can (set by the layer, which knows the soles, when the
+            step is planned; ``stepping.adaptation: icp`` moves the step later and keeps this
+            first verdict, which is what the count of steps planned beyond reach reports).
     """
 
     t0: float

@@ -39,6 +39,27 @@ def test_default_campaign_compares_the_three_strategies_on_exo12() -> None:
     assert len(campaign.conditions()) == 1
 
 
+def test_observed_campaign_replaces_only_the_layer_keys_it_spells_out() -> None:
+    """tasks/campaigns/observed.yaml: each run's controller is its preset's, with
+    ``icp.disturbance: observed`` and every other layer parameter the preset's."""
+    campaign = load_campaign(ROOT / "tasks" / "campaigns" / "observed.yaml")
+    assert [e.label for e in campaign.strategies] == [
+        "alpha_split+disturbance=observed",
+        "wrench_qp/daqp+disturbance=observed",
+        "wbc_qp/daqp+disturbance=observed",
+    ]
+    default = load_campaign(DEFAULT)
+    condition = campaign.conditions()[0]
+    for entry, plain in zip(campaign.strategies, default.strategies, strict=True):
+        icp = build_spec(campaign, entry, condition, 3, 30.0).scenario["controller"]["icp"]
+        base = build_spec(default, plain, condition, 3, 30.0).scenario["controller"]["icp"]
+        assert icp["disturbance"] == "observed" and base["disturbance"] == "none"
+        assert {k: v for k, v in icp.items() if k != "disturbance"} == {
+            k: v for k, v in base.items() if k != "disturbance"
+        }
+        assert base["t_s"] == 0.35  # the preset's value, not BalanceParams' default (1 s)
+
+
 @pytest.mark.parametrize(
     ("text", "where", "message"),
     [
@@ -81,6 +102,11 @@ def test_default_campaign_compares_the_three_strategies_on_exo12() -> None:
             "strategies:\n  - {strategy: wbc_qp}\nsweep:\n  step: 0.2\n  upper: 0.1\n",
             ":5: sweep.upper:",
             "upper 0.1 is below step 0.2",
+        ),
+        (
+            "strategies:\n  - {strategy: wbc_qp, icp: {disturbance: on}}\n",
+            ":2: strategies[0].icp.disturbance:",
+            "allowed: none, observed",
         ),
         (
             "strategies:\n  - {strategy: wbc_qp}\nsearch: bisect\n",

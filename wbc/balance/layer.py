@@ -37,6 +37,7 @@ import numpy as np
 
 from wbc.balance.alpha import alpha_from_beta_gamma, beta_gamma_xy, geometric_alpha
 from wbc.balance.cases import BalanceCase, classify_xy
+from wbc.balance.disturbance import IcpDisturbanceObserver
 from wbc.balance.geometry import GeometryCache, RealisableCop, SupportGeometry, alpha_interval_xy
 from wbc.balance.lip import cop_for_icp_rate_xy, correction_force_xy, omega0, touchdown_gain
 from wbc.balance.polygon import ConvexPolygon, as_xy
@@ -167,6 +168,12 @@ class BalanceLayer:
         self.plans_beyond_reach = 0
         p = self.params
         self.geometry = GeometryCache(p.sz_ratio, p.cop_margin, p.geometry_tolerance)
+        #: the ICP disturbance observer (``disturbance: observed``), or None
+        self.observer = (
+            IcpDisturbanceObserver(p.disturbance_time_constant)
+            if p.disturbance == "observed"
+            else None
+        )
 
     def reset(self, z_ref: float | None = None) -> None:
         """Forget the step plan; hold ``z_ref`` (or the next COM height seen)."""
@@ -177,6 +184,8 @@ class BalanceLayer:
         self._t_last = None
         self.plans_beyond_reach = 0
         self.geometry.reset()
+        if self.observer is not None:
+            self.observer.reset()
 
     def adapt_plan(self, plan: StepPlan) -> None:
         """Replace the held step plan by its adaptation (same t0 and support; a new location,
@@ -243,6 +252,11 @@ class BalanceLayer:
         else:
             x_d, y_d = x, y
         cop_raw = cop_for_icp_rate_xy(x, y, x_d, y_d, w0, k_icp)
+        if self.observer is not None:
+            last = None if self._cop_last is None else as_xy(self._cop_last)
+            dx, dy = self.observer.update(t, x, y, last, w0)
+            if plan is None:  # eq. (10) under the observed disturbance (module disturbance)
+                cop_raw = (cop_raw[0] + dx / w0, cop_raw[1] + dy / w0)
         if plan is not None and open_loop:
             cop_raw = as_xy(plan.cop_t0)  # open_loop: held open loop where eq. (7) assumed it
 

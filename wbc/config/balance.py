@@ -121,6 +121,14 @@ class BalanceParams(Record):
             geometry error of 3e-5 m (or the push scaled by 1.001) turns its 3-step recovery
             into a 2-step one.
         step_limits: reachable step box.
+        disturbance: ``none`` (the paper's eq. 10) or ``observed``: the ICP's disturbance rate
+            :math:`\\delta` is estimated every tick from the residual of the ICP dynamics with
+            the last desired COP (:class:`wbc.balance.disturbance.IcpDisturbanceObserver`) and
+            :math:`\\delta/\\omega_0` is added to the COP of eq. (10) while no step is planned,
+            so that the COP answers a push at once, even inside the SZ. Default comparison
+            (exo12, 16 directions): region / LIP 22 → 28 % (alpha_split), 24 → 29 %
+            (wrench_qp), 24 → 32 % (wbc_qp); see the README.
+        disturbance_time_constant: time constant τ of the observer's low-pass [s].
     """
 
     k_icp: PositiveFloat = 100.0
@@ -148,3 +156,5 @@ class BalanceParams(Record):
     g: number(gt=0, le=MAX_GRAVITY) = 9.81
     geometry_tolerance: NonNegativeFloat = 1e-5
     step_limits: StepLimits = Field(default_factory=StepLimits)
+    disturbance: Literal["none", "observed"] = "none"
+    disturbance_time_constant: PositiveFloat = 0.01

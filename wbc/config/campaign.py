@@ -32,6 +32,7 @@ from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
+from wbc.config.balance import BalanceParams
 from wbc.config.fields import (
     Fraction,
     Name,
@@ -78,11 +79,21 @@ class StrategyEntry(Record):
         solver: QP solver (qpsolvers name); None keeps the preset's. Not for ``alpha_split``.
         preset: preset scenario file name in the campaign's ``presets`` folder; None:
             ``<robot>_<strategy>.yaml``.
+        icp: ICP-layer parameters that replace the preset's (``controller.icp``); only the
+            keys written here are replaced, e.g. ``icp: {disturbance: observed}``. None: the
+            preset's layer as it is.
     """
 
     strategy: Literal["alpha_split", "wrench_qp", "wbc_qp"]
     solver: Name | None = None
     preset: Name | None = None
+    icp: BalanceParams | None = None
+
+    def icp_updates(self) -> dict[str, Any]:
+        """The layer parameters this entry replaces (the keys its ``icp`` spells out)."""
+        if self.icp is None:
+            return {}
+        return {key: getattr(self.icp, key) for key in sorted(self.icp.model_fields_set)}
 
     @field_validator("solver")
     @classmethod
@@ -107,8 +118,12 @@ class StrategyEntry(Record):
 
     @property
     def label(self) -> str:
-        """``wbc_qp`` or ``wbc_qp/daqp`` (with its solver when one is given)."""
-        return self.strategy if self.solver is None else f"{self.strategy}/{self.solver}"
+        """``wbc_qp`` or ``wbc_qp/daqp`` (with its solver when one is given), followed by the
+        replaced layer parameters (``wbc_qp/daqp+disturbance=observed``)."""
+        label = self.strategy if self.solver is None else f"{self.strategy}/{self.solver}"
+        for key, value in self.icp_updates().items():
+            label += f"+{key}={value}"
+        return label
 
 
 class CampaignPush(Record):

@@ -190,9 +190,9 @@ def test_infeasible_qp_mid_run_retries_holds_then_safe_mode_then_stops(tmp_path:
     assert not np.allclose(taus.iloc[70].to_numpy(), taus.iloc[49].to_numpy())  # safe mode
 
 
-def test_stop_while_settling_says_so() -> None:
-    with pytest.raises(ControllerStopped) as info:
-        run_scenario(scenario(constraints=INFEASIBLE, failure="{safe_mode_ticks: 5}"))
+def test_stop_while_settling_says_so(tmp_path: Path) -> None:
+    with pytest.raises(ControllerStopped) as info:  # in tmp_path, not the checkout's runs/
+        run_scenario(scenario(constraints=INFEASIBLE, failure="{safe_mode_ticks: 5}"), tmp_path)
     message = str(info.value)
     assert message.startswith("stopped by the failure policy at t = 0.005 s: while settling")
     assert info.value.key == "controller.constraints.torque_limits.scale"

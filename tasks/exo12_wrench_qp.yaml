@@ -45,6 +45,7 @@ controller:
     k_icp: 100.0              # paper [1/s]
     sz_ratio: 0.7             # paper: stability zone = 70 % of the support polygon
     t_s: 0.35                 # machine step time [s] (paper: 1 s, its operator's)
+    disturbance: observed     # the COP answers a push at once (README: the disturbance observer)
   stepping:
     swing_duration: 0.3       # [s]
 pushes:

@@ -56,6 +56,7 @@ controller:
     t_s: 0.35             # machine step time (paper: 1 s, operator)
     mode: closed_loop         # step plan and alpha of issue 13 (README)
     step_cop_margin: 0.04   # support-sole COP 4 cm inside during a step [m] (README)
+    disturbance: none       # the paper's eq. (10): the COP at the ICP inside the SZ (the presets: observed)
   stepping:
     swing_duration: 0.3
     liftoff_timeout: false  # lift off on the measured unloading only (issue 13)

@@ -15,7 +15,7 @@ push: {body: phantom, point: [0.0, 0.0, 0.0], start: 0.3, duration: 0.1}
 timing:                # the primer push of push_timing (phantom centre, from push.start)
   direction: 0.0       # [deg] forward
   duration: 0.1        # [s]
-  correction: 28.0     # [N s]: every strategy's ICP leaves the SZ, stays in the SP
+  correction: 32.0     # [N s]: every strategy's ICP leaves the SZ, stays in the SP
   step: 40.0           # [N s]: every strategy steps (lift-off ~0.09 s after the primer's start)
   deadline: 1.0        # [s] after the primer's start: the push comes then if no trigger came
 recovery: 2.0

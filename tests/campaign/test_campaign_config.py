@@ -39,21 +39,22 @@ def test_default_campaign_compares_the_three_strategies_on_exo12() -> None:
     assert len(campaign.conditions()) == 1
 
 
-def test_observed_campaign_replaces_only_the_layer_keys_it_spells_out() -> None:
-    """tasks/campaigns/observed.yaml: each run's controller is its preset's, with
-    ``icp.disturbance: observed`` and every other layer parameter the preset's."""
-    campaign = load_campaign(ROOT / "tasks" / "campaigns" / "observed.yaml")
+def test_no_observer_campaign_replaces_only_the_layer_keys_it_spells_out() -> None:
+    """tasks/campaigns/no_observer.yaml: each run's controller is its preset's, with
+    ``icp.disturbance: none`` (the presets' is ``observed``) and every other layer parameter
+    the preset's."""
+    campaign = load_campaign(ROOT / "tasks" / "campaigns" / "no_observer.yaml")
     assert [e.label for e in campaign.strategies] == [
-        "alpha_split+disturbance=observed",
-        "wrench_qp/daqp+disturbance=observed",
-        "wbc_qp/daqp+disturbance=observed",
+        "alpha_split+disturbance=none",
+        "wrench_qp/daqp+disturbance=none",
+        "wbc_qp/daqp+disturbance=none",
     ]
     default = load_campaign(DEFAULT)
     condition = campaign.conditions()[0]
     for entry, plain in zip(campaign.strategies, default.strategies, strict=True):
         icp = build_spec(campaign, entry, condition, 3, 30.0).scenario["controller"]["icp"]
         base = build_spec(default, plain, condition, 3, 30.0).scenario["controller"]["icp"]
-        assert icp["disturbance"] == "observed" and base["disturbance"] == "none"
+        assert icp["disturbance"] == "none" and base["disturbance"] == "observed"
         assert {k: v for k, v in icp.items() if k != "disturbance"} == {
             k: v for k, v in base.items() if k != "disturbance"
         }

@@ -9,6 +9,13 @@ controller's bookkeeping:
   bound of an unadapted step in `test_stepping_mujoco.py`);
 * with the same pushes, the robot without adaptation falls and with it stands;
 * with adaptation ``none`` the plan is never changed between t0 and touchdown (the paper's).
+
+The pushes are sized for the paper's eq. (10) in the layer, so the preset's ICP disturbance
+observer is turned off here (``icp.disturbance: none``). With it, the COP answers the primer
+at once, the weight shift is over in 3 ms, and the backward push reverses the ICP during the
+swing. The adaptation then re-aims the step from 0.22 m forward to 0.20 m back and forward
+again, and the sole touches down early, 6 cm from the last re-aim: the robot stands, but the
+3 cm bound of a planned step does not hold.
 """
 
 from __future__ import annotations
@@ -40,8 +47,9 @@ def _spec(adaptation: str) -> RunSpec:
     scenario = spec.scenario_record()
     controller = scenario.controller
     stepping = controller.stepping.model_copy(update={"adaptation": adaptation})
+    icp = controller.icp.model_copy(update={"disturbance": "none"})
     data = scenario.model_copy(
-        update={"controller": controller.model_copy(update={"stepping": stepping})}
+        update={"controller": controller.model_copy(update={"stepping": stepping, "icp": icp})}
     ).model_dump(mode="json")
     return RunSpec(**{**spec.__dict__, "scenario": data})
 

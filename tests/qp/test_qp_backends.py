@@ -58,17 +58,22 @@ def references(sequence: list[QpProblem]) -> list[np.ndarray]:
 def certified_reference(p: QpProblem) -> np.ndarray:
     """quadprog's optimum of p, checked against the KKT conditions.
 
-    Written out independently: zero equality rows dropped, each finite side of a nonzero
-    inequality row and each finite bound one row of :math:`M x \\ge c`.
+    Written out independently: zero equality rows dropped, a nonzero inequality row with
+    equal sides (l = u: the weight shift's cap at f_min) an equality (as two inequalities
+    both would be active and linearly dependent, which Goldfarb–Idnani calls inconsistent),
+    each finite side of the other nonzero inequality rows and each finite bound one row of
+    :math:`M x \\ge c`.
     """
     eq = p.A.any(axis=1)
     rows = p.C.any(axis=1)
+    pinned = rows & (p.l == p.u)
+    rows &= ~pinned
     up, lo = rows & (p.u < np.inf), rows & (p.l > -np.inf)
     ub, lb = p.ub < np.inf, p.lb > -np.inf
     eye = np.eye(p.n)
-    M = np.vstack([p.A[eq], -p.C[up], p.C[lo], -eye[ub], eye[lb]])
-    c = np.concatenate([p.b[eq], -p.u[up], p.l[lo], -p.ub[ub], p.lb[lb]])
-    meq = int(eq.sum())
+    M = np.vstack([p.A[eq], p.C[pinned], -p.C[up], p.C[lo], -eye[ub], eye[lb]])
+    c = np.concatenate([p.b[eq], p.u[pinned], -p.u[up], p.l[lo], -p.ub[ub], p.lb[lb]])
+    meq = int(eq.sum() + pinned.sum())
     x, _, _, _, lam, _ = quadprog.solve_qp(p.H, -p.g, M.T.copy(), c, meq)
     scale = max(1.0, np.abs(p.H @ x).max(), np.abs(p.g).max())
     slack = M @ x - c

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import qpsolvers
@@ -174,3 +176,20 @@ def test_quadprog_needs_a_definite_hessian() -> None:
     p.H[0, 0] = 1.0
     with pytest.raises(SolverError, match="regularization"):
         solve_qp(p, "quadprog")
+
+
+def test_a_row_with_equal_sides_is_passed_as_an_equality() -> None:
+    """A recorded wbc_qp QP (exo12 preset, a weight shift: the lifting foot's normal force
+    capped at f_min, so that row has l = u = 5 N, and its friction and COP rows active at the
+    same vertex; ``tests/qp/data/pinned_f_min_qp.npz``). Written as two inequalities the pinned
+    row made quadprog report the constraints inconsistent; passed as one equality it solves,
+    and agrees with DAQP (which takes the rows as they are) and the KKT conditions."""
+    data = np.load(Path(__file__).parent / "data" / "pinned_f_min_qp.npz")
+    p = QpProblem(**{k: data[k] for k in ("H", "g", "A", "b", "C", "l", "u", "lb", "ub")})
+    pinned = p.C.any(axis=1) & (p.l == p.u)
+    assert pinned.sum() == 1 and p.l[pinned][0] == 5.0
+    sol = solve_qp(p, "quadprog")
+    assert sol.found, sol.status
+    assert sol.primal_residual < 1e-9
+    if "daqp" in qpsolvers.available_solvers:
+        np.testing.assert_allclose(sol.x, solve_qp(p, "daqp").x, atol=1e-7)

@@ -125,9 +125,10 @@ class BalanceParams(Record):
             :math:`\\delta` is estimated every tick from the residual of the ICP dynamics with
             the last desired COP (:class:`wbc.balance.disturbance.IcpDisturbanceObserver`) and
             :math:`\\delta/\\omega_0` is added to the COP of eq. (10) while no step is planned,
-            so that the COP answers a push at once, even inside the SZ. Default comparison
-            (exo12, 16 directions): region / LIP 22 → 28 % (alpha_split), 24 → 29 %
-            (wrench_qp), 24 → 32 % (wbc_qp); see the README.
+            so that the COP answers a push at once, even inside the SZ. The robot presets set
+            ``observed``; the default comparison (exo12, 16 directions) went from 22 to 28 %
+            of the LIP's region (alpha_split), 24 → 29 % (wrench_qp), 24 → 32 % (wbc_qp); see
+            the README.
         disturbance_time_constant: time constant τ of the observer's low-pass [s].
     """
 

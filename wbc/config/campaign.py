@@ -153,14 +153,15 @@ class TimingConfig(Record):
     tick the trigger holds (:data:`PushTiming`); if it has not by ``deadline`` [s] after the
     primer's start, the push starts then (the run's ``push_start`` records when it came).
 
-    The defaults suit exo12's presets (from quiet stance, 0.1 s forward on the phantom): 28 N s
+    The defaults suit exo12's presets (from quiet stance, 0.1 s forward on the phantom): 32 N s
     takes every strategy's ICP out of the stability zone but not out of the support polygon,
-    40 N s makes each of them step, lift-off 0.09 s after the primer's start.
+    40 N s makes each of them step. (With the presets' ICP disturbance observer the COP answers
+    the primer at once, so 28 N s, the value before it, no longer leaves the zone.)
     """
 
     direction: number(ge=-360.0, le=360.0) = 0.0
     duration: PositiveFloat = 0.1
-    correction: PositiveFloat = 28.0
+    correction: PositiveFloat = 32.0
     step: PositiveFloat = 40.0
     deadline: PositiveFloat = 1.0
 

@@ -177,7 +177,8 @@ def resolve_solver(solver: str) -> str:
 
 
 def _compact(problem: QpProblem, tol: float) -> tuple[Any, ...]:
-    """qpsolvers' (G, h, A, b, lb, ub) from the fixed-shape problem; drops free and zero rows.
+    """qpsolvers' (G, h, A, b, lb, ub) from the fixed-shape problem; drops free and zero rows,
+    and passes an inequality row with equal sides (l = u) as an equality.
 
     Uses ndarray methods rather than ``np.*`` wrappers: at these sizes the wrappers' overhead
     (3-5 µs a call) would be most of the cost.
@@ -205,6 +206,13 @@ def _compact(problem: QpProblem, tol: float) -> tuple[Any, ...]:
         if zero_in.any():
             has_u &= ~zero_in
             has_l &= ~zero_in
+        pinned = has_u & (l == u)
+        if pinned.any():  # l = u: one equality row, not two inequalities that are both active
+            has_u &= ~pinned  # and dependent (quadprog then calls the constraints inconsistent)
+            has_l &= ~pinned
+            A_rows, b_rows = C[pinned], u[pinned]
+            A_out = A_rows if A_out is None else np.vstack([A_out, A_rows])
+            b_out = b_rows if b_out is None else np.concatenate([b_out, b_rows])
         idx_u = has_u.nonzero()[0]
         idx_l = has_l.nonzero()[0]
         n_u = idx_u.shape[0]

@@ -1,17 +1,18 @@
 # The default comparison (tasks/campaigns/default.yaml) with the ICP layer's disturbance
-# observer on (`icp.disturbance: observed`, wbc/balance/disturbance.py): the COP answers a push
-# at once, also inside the stability zone, instead of after the ICP has left it (the paper's
-# eq. 10). Everything else is the default campaign's; the README compares the two.
-name: observed
+# observer off (`icp.disturbance: none`): the paper's eq. (10), whose COP stays at the ICP
+# inside the stability zone, instead of the presets' observer (wbc/balance/disturbance.py),
+# whose COP answers a push at once. Everything else is the default campaign's; the README
+# compares the two.
+name: no_observer
 robot: exo12
 presets: ..                   # tasks/, from this file's folder
 strategies:
-  - {strategy: alpha_split, icp: {disturbance: observed}}
+  - {strategy: alpha_split, icp: {disturbance: none}}
   # The QP strategies with DAQP, not their presets' ProxQP: on a robot that is falling, ProxQP
   # calls took up to 1.5 s each even with max_iter (one run of 0.5 s took 112 s); DAQP (an
   # active-set solver for small dense QPs) stays below 35 ms and is deterministic.
-  - {strategy: wrench_qp, solver: daqp, icp: {disturbance: observed}}
-  - {strategy: wbc_qp, solver: daqp, icp: {disturbance: observed}}
+  - {strategy: wrench_qp, solver: daqp, icp: {disturbance: none}}
+  - {strategy: wbc_qp, solver: daqp, icp: {disturbance: none}}
 directions: 16                # θ_k = 2πk/16; 0 forward (+x), 90° left (+y)
 push:
   body: phantom

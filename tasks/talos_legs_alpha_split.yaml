@@ -12,13 +12,15 @@
 # Axes: the paper uses x right, y forward; wbc uses x forward, y left:
 #   paper [0, 100, 0] N -> world [100, 0, 0];  paper [100, 100, 0] N -> world [100, -100, 0];
 #   paper [0, 350, 0] N -> world [350, 0, 0]   (durations 0.15 s, 0.15 s, 0.075 s).
-# SCALED by 0.20. The mass-equivalent of exo12's 0.8 (tasks/paper_scenarios.yaml) would be
-# 0.47 (x 48.7 / 83, the same COM velocity change), but talos_legs' COM is at 0.62 m (no upper
-# body) and the pushes act at the pelvis, and stepping is not tuned for this robot (the step
-# box and timing are exo12's): at 0.47, 0.35 and 0.30 push 2 or push 3 triggers a step whose
-# lateral ICP divergence the 0.40 m step box cannot catch, and the robot falls after a chain of
-# steps; at 0.25 wbc_qp still steps once and its unloaded trailing foot slips. At 0.20 all
-# three strategies correct push 3 inside the support polygon.
+# SCALED by 0.20. The mass-equivalent of exo12's 0.8 (tasks/paper_scenarios.yaml) is 0.47
+# (x 48.7 / 83, the same COM velocity change). Without the ICP disturbance observer
+# (icp.disturbance), push 2 or 3 at 0.47 made every strategy step, and the robot fell after a
+# chain of steps. With it, as set here, all three strategies stand at 0.47 (alpha_split and
+# wrench_qp with no step, wbc_qp with one after push 3). But wbc_qp's trailing foot, left with
+# 23 of 476 N after that step, slides: the friction ratio is within μ on 97.3 % of the
+# double-support ticks, against the 99.9 % tests/control/test_strategies_mujoco.py asks. So
+# these presets stay at 0.20, where all three strategies correct push 3 inside the support
+# polygon. Stepping still uses exo12's step box and timing.
 name: talos_legs_alpha_split
 robot: talos_legs
 duration: 8.0                 # [s] after settling

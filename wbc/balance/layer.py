@@ -98,6 +98,8 @@ class BalanceOutput:
         sp_inner: hull of the stance feet's ``soles_inner``: where COPs are placed.
         geometry: the phase's support geometry these come from (rebuilt only when a stance
             foot moves or the contact set changes: :mod:`wbc.balance.geometry`).
+        icp_disturbance: the observed disturbance rate δ of the ICP (x, y) [m/s]
+            (:mod:`wbc.balance.disturbance`; ``icp.disturbance: observed``), else (0, 0).
     """
 
     t: float
@@ -124,6 +126,7 @@ class BalanceOutput:
     soles_inner: tuple[ConvexPolygon, ...] = ()
     sp_inner: ConvexPolygon | None = None
     geometry: SupportGeometry | None = None
+    icp_disturbance: tuple[float, float] = (0.0, 0.0)
 
 
 def _balance_output(**fields: Any) -> BalanceOutput:
@@ -252,9 +255,10 @@ class BalanceLayer:
         else:
             x_d, y_d = x, y
         cop_raw = cop_for_icp_rate_xy(x, y, x_d, y_d, w0, k_icp)
+        delta = (0.0, 0.0)
         if self.observer is not None:
             last = None if self._cop_last is None else as_xy(self._cop_last)
-            dx, dy = self.observer.update(t, x, y, last, w0)
+            delta = dx, dy = self.observer.update(t, x, y, last, w0)
             if plan is None:  # eq. (10) under the observed disturbance (module disturbance)
                 cop_raw = (cop_raw[0] + dx / w0, cop_raw[1] + dy / w0)
         if plan is not None and open_loop:
@@ -340,6 +344,7 @@ class BalanceLayer:
             soles_inner=soles_inner,
             sp_inner=sp_inner,
             geometry=geometry,
+            icp_disturbance=delta,
         )
 
     def _step_sole(self, sole: ConvexPolygon) -> ConvexPolygon:

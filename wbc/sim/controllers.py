@@ -33,6 +33,8 @@ BALANCE_COLUMNS = (
     "icp_d_y",
     "cop_d_x",
     "cop_d_y",
+    "icp_disturbance_x",
+    "icp_disturbance_y",
     "case",
     "alpha_0",
     "alpha_1",
@@ -107,11 +109,12 @@ class BalanceRun:
         alpha = (np.nan, np.nan) if r is None else tuple(r.alpha)
         steps = float(self.controller.stepping.steps_taken)
         if b is None or c is None:  # no valid measurement yet
-            return (*(np.nan,) * 6, "", *alpha, np.nan, "", steps, outcome.value)
+            return (*(np.nan,) * 8, "", *alpha, np.nan, "", steps, outcome.value)
         return (
             *b.icp,
             *b.icp_d,
             *b.cop_d,
+            *b.icp_disturbance,
             b.case.value,
             *alpha,
             float(b.alpha[0]),

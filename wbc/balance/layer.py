@@ -25,7 +25,10 @@ Order within a tick, and why:
    support kept ``step_cop_margin`` further inside the support sole. It is then
    moved to the nearest point eq. (1) can realise with the applied α
    (:class:`~wbc.balance.geometry.RealisableCop`), so that the distribution can apply α as
-   it is and the COP together.
+   it is and the COP together. With ``disturbance: observed`` and no step planned, the
+   observed disturbance rate δ of the ICP adds :math:`\\delta/\\omega_0` to eq. (10)'s COP
+   first (:mod:`wbc.balance.disturbance`), so the COP answers a push before the ICP leaves
+   the SZ.
 """
 
 from __future__ import annotations

@@ -12,25 +12,12 @@ import math
 
 import numpy as np
 import pytest
+from balance_states import MASS, W0, Z, feet_state
 from scipy.integrate import solve_ivp
 
 from wbc.balance.disturbance import IcpDisturbanceObserver
-from wbc.balance.layer import BalanceLayer, FeetState
-from wbc.balance.support import sole_corners
+from wbc.balance.layer import BalanceLayer
 from wbc.config.balance import BalanceParams
-
-MASS, Z, G = 70.0, 0.9, 9.81
-W0 = math.sqrt(G / Z)
-
-
-def feet_state() -> FeetState:
-    """Soles 0.2 x 0.1 m at (0, ±0.1): SP [-0.1, 0.1] x [-0.15, 0.15], SZ 70 % of it."""
-    centers = np.array([[0.0, 0.1], [0.0, -0.1]])
-    corners = tuple(
-        sole_corners(np.array([c[0], c[1], 0.0]), np.eye(3), (0.1, 0.05)) for c in centers
-    )
-    return FeetState(centers, corners, np.zeros(2), (True, True))
-
 
 DT = 1e-3
 
@@ -102,14 +89,17 @@ def _closed_loop(params: BalanceParams, force: np.ndarray, ticks: int) -> list[n
     return icps
 
 
-def test_layer_holds_the_icp_under_a_steady_push_only_when_observing() -> None:
+@pytest.mark.parametrize("mode", ["open_loop", "closed_loop"])
+def test_layer_holds_the_icp_under_a_steady_push_only_when_observing(mode: str) -> None:
     """A steady sideways push of 60 N (δ = 0.26 m/s) inside the SZ: the paper's case 1 leaves
     the COP at the ICP and the ICP drifts at δ until it leaves the SZ (y > 0.105 m); with the
-    observer the COP moves by δ/ω and the ICP stops within a few time constants."""
+    observer the COP moves by δ/ω and the ICP stops within a few time constants. In
+    ``closed_loop`` the applied α must also leave that COP realisable (the α hold guard sees the
+    same disturbance; without it the ICP drifted on at 0.13 m/s)."""
     force = np.array([0.0, 60.0])
     delta = force[1] / (MASS * W0)
-    paper = _closed_loop(BalanceParams(), force, 300)
-    observed = _closed_loop(BalanceParams(disturbance="observed"), force, 300)
+    paper = _closed_loop(BalanceParams(mode=mode), force, 300)
+    observed = _closed_loop(BalanceParams(disturbance="observed", mode=mode), force, 300)
     # the paper's eq. (10): the ICP drifts at δ while inside the SZ
     rate = (paper[150][1] - paper[100][1]) / (50 * DT)
     assert rate == pytest.approx(delta, rel=5e-3)
@@ -118,3 +108,22 @@ def test_layer_holds_the_icp_under_a_steady_push_only_when_observing() -> None:
     assert drift < 1e-4
     assert max(abs(p[1]) for p in observed) < 0.7 * 0.15
     assert abs(observed[299][1]) < 0.2 * abs(paper[299][1])
+
+
+def test_without_the_observer_the_output_reads_zero() -> None:
+    """``disturbance: none`` (the paper's eq. 10): no observer, δ = (0, 0) in the output (and
+    so in the log's icp_disturbance_x/y), even under a push."""
+    layer = BalanceLayer(MASS, BalanceParams())
+    assert layer.observer is None
+    com, comd = np.zeros(2), np.zeros(2)
+    for k in range(20):
+        out = layer.update(
+            k * DT,
+            np.array([*com, Z]),
+            np.array([*comd, 0.0]),
+            feet_state(),
+            np.eye(3),
+            np.zeros(3),
+        )
+        assert out.icp_disturbance == (0.0, 0.0)
+        com, comd = lip_tick(com, comd, out.cop_d, np.array([0.0, 60.0]))

@@ -9,31 +9,20 @@ step extrapolation of eq. (7) (numerically integrated) are recomputed independen
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 import pytest
+from balance_states import MASS, W0, G, Z, feet_state
 from scipy.integrate import solve_ivp
 from scipy.spatial import Delaunay
 
 from wbc.balance.cases import BalanceCase
-from wbc.balance.layer import BalanceLayer, BalanceOutput, FeetState
-from wbc.balance.support import sole_corners
+from wbc.balance.layer import BalanceLayer, BalanceOutput
 from wbc.config.balance import BalanceParams
 
-MASS, Z, G = 70.0, 0.9, 9.81
-W0 = math.sqrt(G / Z)
 SP_BOX = np.array([0.1, 0.15])
 SZ_BOX = 0.7 * SP_BOX
 INNER_BOX = np.array([0.09, 0.14])
-
-
-def feet_state(stance: tuple[bool, bool] = (True, True)) -> FeetState:
-    centers = np.array([[0.0, 0.1], [0.0, -0.1]])
-    corners = tuple(
-        sole_corners(np.array([c[0], c[1], 0.0]), np.eye(3), (0.1, 0.05)) for c in centers
-    )
-    return FeetState(centers, corners, np.zeros(2), stance)
 
 
 def clip_box(p: np.ndarray, half: np.ndarray) -> np.ndarray:

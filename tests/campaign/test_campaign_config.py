@@ -10,7 +10,8 @@ from wbc.campaign.cli_compare import MARKER_FILE, output_folder
 from wbc.campaign.spec import build_spec
 from wbc.campaign.store import ResultStore
 from wbc.cli import main
-from wbc.config.campaign import load_campaign
+from wbc.config.balance import BalanceParams, StepLimits
+from wbc.config.campaign import StrategyEntry, load_campaign
 from wbc.exceptions import ConfigError
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -59,6 +60,24 @@ def test_no_observer_campaign_replaces_only_the_layer_keys_it_spells_out() -> No
             k: v for k, v in base.items() if k != "disturbance"
         }
         assert base["t_s"] == 0.35  # the preset's value, not BalanceParams' default (1 s)
+
+
+def test_icp_override_replaces_nested_keys_one_by_one() -> None:
+    """``icp: {step_limits: {max_forward: 0.5}}`` replaces that one box limit; the preset's
+    other limits (its own max_backward) and layer keys stay."""
+    entry = StrategyEntry.model_validate(
+        {"strategy": "wbc_qp", "icp": {"step_limits": {"max_forward": 0.5}, "k_icp": 50.0}}
+    )
+    assert entry.label == "wbc_qp+k_icp=50.0+step_limits.max_forward=0.5"
+    preset = BalanceParams(t_s=0.35, step_limits=StepLimits(max_backward=0.2, max_width=0.3))
+    merged = entry.apply_icp(preset)
+    assert merged.step_limits == StepLimits(max_forward=0.5, max_backward=0.2, max_width=0.3)
+    assert (merged.k_icp, merged.t_s) == (50.0, 0.35)
+    assert merged.model_dump() == {
+        **preset.model_dump(),
+        "k_icp": 50.0,
+        "step_limits": {**preset.step_limits.model_dump(), "max_forward": 0.5},
+    }
 
 
 @pytest.mark.parametrize(

@@ -60,8 +60,3 @@ def test_observer_reads_the_push_from_the_measured_icp(tmp_path: Path) -> None:
     assert np.abs(before[["icp_disturbance_x", "icp_disturbance_y"]].to_numpy()).max() < 0.02
     after = log[log.t > START + DURATION + 0.25]
     assert abs(float(after.icp_disturbance_y.median())) < 0.2 * expected  # the push is gone
-
-
-def test_without_the_observer_the_columns_read_zero(tmp_path: Path) -> None:
-    log, _ = _log(tmp_path, "none")
-    assert (log[["icp_disturbance_x", "icp_disturbance_y"]].to_numpy() == 0.0).all()

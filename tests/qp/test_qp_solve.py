@@ -9,6 +9,7 @@ import pytest
 import qpsolvers
 
 from wbc.exceptions import InfeasibleProblem, SolverError
+from wbc.qp.backends import make_backend
 from wbc.qp.problem import QpAssembler, QpProblem
 from wbc.qp.records import Equality, Inequality, Objective
 from wbc.qp.solve import known_solvers, solve_qp
@@ -182,14 +183,20 @@ def test_a_row_with_equal_sides_is_passed_as_an_equality() -> None:
     """A recorded wbc_qp QP (exo12 preset, a weight shift: the lifting foot's normal force
     capped at f_min, so that row has l = u = 5 N, and its friction and COP rows active at the
     same vertex; ``tests/qp/data/pinned_f_min_qp.npz``). Written as two inequalities the pinned
-    row made quadprog report the constraints inconsistent; passed as one equality it solves,
-    and agrees with DAQP (which takes the rows as they are) and the KKT conditions."""
+    row made quadprog report the constraints inconsistent; passed as one equality it solves.
+    Checked against DAQP's persistent backend, which takes the two-sided rows as they are (not
+    through solve_qp's conversion), and against the constraints written out here."""
     data = np.load(Path(__file__).parent / "data" / "pinned_f_min_qp.npz")
     p = QpProblem(**{k: data[k] for k in ("H", "g", "A", "b", "C", "l", "u", "lb", "ub")})
     pinned = p.C.any(axis=1) & (p.l == p.u)
     assert pinned.sum() == 1 and p.l[pinned][0] == 5.0
     sol = solve_qp(p, "quadprog")
     assert sol.found, sol.status
-    assert sol.primal_residual < 1e-9
-    if "daqp" in qpsolvers.available_solvers:
-        np.testing.assert_allclose(sol.x, solve_qp(p, "daqp").x, atol=1e-7)
+    x = sol.x
+    Cx = p.C @ x
+    assert np.abs(p.A @ x - p.b).max() < 1e-9
+    assert (Cx >= p.l - 1e-9).all() and (Cx <= p.u + 1e-9).all()
+    assert (x >= p.lb - 1e-9).all() and (x <= p.ub + 1e-9).all()
+    native = make_backend("daqp", p).solve(p)
+    assert native.found, native.status
+    np.testing.assert_allclose(x, native.x, atol=1e-7)

@@ -38,6 +38,23 @@ def test_a_row_written_but_not_counted_is_counted(tmp_path: Path) -> None:
     assert recorder.rows_on_disk() == (len(table), float(table["t"].iloc[-1])) == (5, 0.004)
 
 
+def test_a_row_counted_but_its_time_not_yet_set(tmp_path: Path) -> None:
+    recorder = _recorder(tmp_path, 5)
+    recorder.last_t = 0.003  # the interrupt between the count and the time of the last append
+    recorder.close()
+    table = pd.read_csv(recorder.path)
+    assert recorder.rows_on_disk() == (len(table), float(table["t"].iloc[-1])) == (5, 0.004)
+
+
+def test_a_text_cell_with_a_line_break_is_one_row(tmp_path: Path) -> None:
+    recorder = Recorder(tmp_path / "log.csv", ("t", "note"))
+    recorder.append((0.0, "two\nlines"))
+    recorder.append((0.001, "one, quoted"))
+    recorder.close()
+    table = pd.read_csv(recorder.path)
+    assert recorder.rows_on_disk() == (len(table), float(table["t"].iloc[-1])) == (2, 0.001)
+
+
 def test_the_header_alone_and_the_first_row(tmp_path: Path) -> None:
     empty = _recorder(tmp_path / "a", 0)
     empty.close()

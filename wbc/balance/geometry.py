@@ -185,11 +185,11 @@ def _from_lowest(vertices: list[list[float]]) -> list[list[float]]:
     return vertices[k:] + vertices[:k]
 
 
-def _edges(vertices: list[list[float]]) -> list[tuple[float, float]]:
+def _edges(vertices: Sequence[Sequence[float]]) -> list[tuple[float, float]]:
     """Edge vectors :math:`v_{i+1} - v_i` of a closed polygon."""
     return [
         (bx - ax, by - ay)
-        for (ax, ay), (bx, by) in zip(vertices, vertices[1:] + vertices[:1], strict=True)
+        for (ax, ay), (bx, by) in zip(vertices, [*vertices[1:], *vertices[:1]], strict=True)
     ]
 
 
@@ -273,10 +273,6 @@ class RealisableCop:
             return x, y
         return self.polygon().project_xy(x, y)
 
-    def contains(self, point: np.ndarray) -> bool:
-        """:meth:`contains_xy` of a point (2,)."""
-        return self.contains_xy(*as_xy(point))
-
     def project(self, point: np.ndarray) -> np.ndarray:
         """:meth:`project_xy` of a point (2,), as an array (2,)."""
         return np.array(self.project_xy(*as_xy(point)))
@@ -351,10 +347,7 @@ def _is_hull(vertices: Sequence[Sequence[float]], points: Sequence[Sequence[floa
     both to within :data:`_HULL_SLACK` (nearly collinear corners, such as the front edges of
     two aligned soles, would otherwise flip in and out of the hull on every tick); Python
     floats, (x, y) rows."""
-    edges = [
-        (bx - ax, by - ay)
-        for (ax, ay), (bx, by) in zip(vertices, [*vertices[1:], vertices[0]], strict=True)
-    ]
+    edges = _edges(vertices)
     for (vx, vy), (ex, ey), (fx, fy) in zip(vertices, edges, [*edges[1:], edges[0]], strict=True):
         slack = -_HULL_SLACK * math.sqrt(ex * ex + ey * ey)
         if not ex * fy - ey * fx > slack:  # the turn to the next edge

@@ -257,13 +257,15 @@ class BalanceLayer:
             x_d, y_d = sz.project_xy(x, y)
         else:
             x_d, y_d = x, y
-        cop_raw = cop_for_icp_rate_xy(x, y, x_d, y_d, w0, k_icp)
         delta = (0.0, 0.0)
+        shift_x = shift_y = 0.0  # δ/ω₀: eq. (10) under the observed disturbance (no step)
         if self.observer is not None:
             last = None if self._cop_last is None else as_xy(self._cop_last)
-            delta = dx, dy = self.observer.update(t, x, y, last, w0)
-            if plan is None:  # eq. (10) under the observed disturbance (module disturbance)
-                cop_raw = (cop_raw[0] + dx / w0, cop_raw[1] + dy / w0)
+            delta = self.observer.update(t, x, y, last, w0)
+            if plan is None:
+                shift_x, shift_y = delta[0] / w0, delta[1] / w0
+        cop_raw = cop_for_icp_rate_xy(x, y, x_d, y_d, w0, k_icp)
+        cop_raw = (cop_raw[0] + shift_x, cop_raw[1] + shift_y)
         if plan is not None and open_loop:
             cop_raw = as_xy(plan.cop_t0)  # open_loop: held open loop where eq. (7) assumed it
 
@@ -283,7 +285,8 @@ class BalanceLayer:
             facets = geometry.alpha_facet_rows if double else None
             interval = None
             if facets is not None and plan is None and p.alpha_hold_gain > 0.0:
-                hold = cop_for_icp_rate_xy(x, y, x_d, y_d, w0, p.alpha_hold_gain)
+                hold_x, hold_y = cop_for_icp_rate_xy(x, y, x_d, y_d, w0, p.alpha_hold_gain)
+                hold = (hold_x + shift_x, hold_y + shift_y)  # the same disturbance
                 interval = alpha_interval_xy(facets, *sp_inner.project_xy(*hold))
             alpha_values = self._applied_alpha(t, alpha_law.tolist(), feet.stance, interval)
             alpha = np.array(alpha_values)

@@ -70,10 +70,8 @@ def cop_for_icp_rate(
 
     Not yet projected onto the support polygon (the caller does that).
     """
-    if k_icp <= 0.0:
-        raise ValueError(f"K_ICP must be > 0 (eq. 10), got {k_icp}")
-    icp_xy = np.asarray(icp_xy)
-    return icp_xy - (k_icp / w0) * (np.asarray(icp_desired) - icp_xy)
+    (x, y), (x_d, y_d) = np.asarray(icp_xy, float).tolist(), np.asarray(icp_desired, float).tolist()
+    return np.array(cop_for_icp_rate_xy(x, y, x_d, y_d, w0, k_icp))
 
 
 def cop_for_icp_rate_xy(
@@ -102,9 +100,8 @@ def correction_force(
 
     .. math:: F_{corr} = m\\ddot x = \\frac{m g}{z_{COM}} (x - p)
     """
-    if z_com <= 0.0:
-        raise ValueError(f"COM height must be > 0, got {z_com}")
-    return (mass * g / z_com) * (np.asarray(com_xy) - np.asarray(cop))
+    (x, y), (cop_x, cop_y) = np.asarray(com_xy, float).tolist(), np.asarray(cop, float).tolist()
+    return np.array(correction_force_xy(mass, x, y, cop_x, cop_y, z_com, g))
 
 
 def correction_force_xy(

@@ -166,9 +166,8 @@ def build_spec(
     update: dict[str, Any] = {}
     if entry.solver is not None:
         update["solver"] = entry.solver
-    icp_updates = entry.icp_updates()
-    if icp_updates:
-        update["icp"] = controller.icp.model_copy(update=icp_updates)
+    if entry.icp is not None:
+        update["icp"] = entry.apply_icp(controller.icp)
     if campaign.outcome.max_iter is not None:
         update["failure"] = controller.failure.model_copy(
             update={"max_iter": campaign.outcome.max_iter}

@@ -90,10 +90,16 @@ class StrategyEntry(Record):
     icp: BalanceParams | None = None
 
     def icp_updates(self) -> dict[str, Any]:
-        """The layer parameters this entry replaces (the keys its ``icp`` spells out)."""
-        if self.icp is None:
-            return {}
-        return {key: getattr(self.icp, key) for key in sorted(self.icp.model_fields_set)}
+        """The layer parameters this entry replaces: the keys its ``icp`` spells out, nested
+        records (``step_limits``) key by key, as plain data."""
+        return {} if self.icp is None else self.icp.model_dump(mode="json", exclude_unset=True)
+
+    def apply_icp(self, icp: BalanceParams) -> BalanceParams:
+        """``icp`` (a preset's layer) with this entry's keys replaced, validated again."""
+        updates = self.icp_updates()
+        if not updates:
+            return icp
+        return BalanceParams.model_validate(_merged(icp.model_dump(mode="json"), updates))
 
     @field_validator("solver")
     @classmethod
@@ -121,9 +127,32 @@ class StrategyEntry(Record):
         """``wbc_qp`` or ``wbc_qp/daqp`` (with its solver when one is given), followed by the
         replaced layer parameters (``wbc_qp/daqp+disturbance=observed``)."""
         label = self.strategy if self.solver is None else f"{self.strategy}/{self.solver}"
-        for key, value in self.icp_updates().items():
+        for key, value in _flat(self.icp_updates()):
             label += f"+{key}={value}"
         return label
+
+
+def _merged(base: dict[str, Any], updates: dict[str, Any]) -> dict[str, Any]:
+    """``base`` with ``updates`` written over it, nested dicts key by key."""
+    out = dict(base)
+    for key, value in updates.items():
+        old = out.get(key)
+        out[key] = (
+            _merged(old, value) if isinstance(old, dict) and isinstance(value, dict) else value
+        )
+    return out
+
+
+def _flat(data: dict[str, Any], prefix: str = "") -> list[tuple[str, Any]]:
+    """(dotted key, value) pairs of nested ``data``, in key order."""
+    pairs: list[tuple[str, Any]] = []
+    for key in sorted(data):
+        value = data[key]
+        if isinstance(value, dict):
+            pairs += _flat(value, f"{prefix}{key}.")
+        else:
+            pairs.append((f"{prefix}{key}", value))
+    return pairs
 
 
 class CampaignPush(Record):

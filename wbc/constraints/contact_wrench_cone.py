@@ -63,6 +63,7 @@ __all__ = [
     "ground_frame_of_sole",
     "make_cones",
     "sole_frame_cone_rows",
+    "stance_force_bounds",
     "stance_min_force",
     "update_cones",
 ]
@@ -340,6 +341,17 @@ def make_cones(
     ]
 
 
+def stance_force_bounds(
+    params: ConeParams, mass: float, balance: BalanceOutput, contacts: ContactPlan
+) -> tuple[float, tuple[float, ...]]:
+    """(minimum normal force of a stance foot [N], maximum normal force of each foot [N]) this
+    tick: :func:`stance_min_force` of the weight with the layer's g (:math:`m\\,\\omega_0^2 z`)
+    and :func:`stance_max_forces` of the layer's α and vertical actuator force."""
+    weight = mass * balance.omega0**2 * float(balance.com[2])
+    f_min = stance_min_force(params, weight, contacts)
+    return f_min, stance_max_forces(params, balance.alpha, float(balance.w_act[2]), f_min, contacts)
+
+
 def update_cones(
     cones: list[ContactWrenchCone],
     params: ConeParams,
@@ -350,9 +362,7 @@ def update_cones(
     """Rotate each stance foot's cone into the ground frame under its sole, relax a swing
     foot's (its rows are then free: not rotated), and set the stance feet's minimum normal
     force (with the layer's g: :math:`\\omega_0^2 z`)."""
-    weight = model.mass * balance.omega0**2 * float(balance.com[2])
-    f_min = stance_min_force(params, weight, contacts)
-    f_max = stance_max_forces(params, balance.alpha, float(balance.w_act[2]), f_min, contacts)
+    f_min, f_max = stance_force_bounds(params, model.mass, balance, contacts)
     for cone, on, cap in zip(cones, contacts.stance, f_max, strict=True):
         if on:
             cone.update(model)  # ground frame at the sole's yaw

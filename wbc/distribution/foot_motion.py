@@ -19,7 +19,7 @@ import numpy as np
 
 from wbc.balance.contact_plan import ContactPlan
 from wbc.model.robot_model import RobotModel
-from wbc.tasks.foot_acceleration import FootGains, foot_acceleration_values
+from wbc.tasks.foot_acceleration import FootGains, as_floats, foot_acceleration_values
 
 __all__ = ["STANCE_HOLD_GAINS", "desired_foot_accelerations"]
 
@@ -45,7 +45,7 @@ def desired_foot_accelerations(
             anchor = anchors[i] if anchors is not None else model.sole_positions[i]
             rows.append(
                 foot_acceleration_values(
-                    model, i, _floats(anchor), _AT_REST, _AT_REST, yaw, hold_gains
+                    model, i, as_floats(anchor), _AT_REST, _AT_REST, yaw, hold_gains
                 )
             )
         elif swing is not None and swing.foot == i:
@@ -53,9 +53,9 @@ def desired_foot_accelerations(
                 foot_acceleration_values(
                     model,
                     i,
-                    _floats(swing.position),
-                    _floats(swing.velocity),
-                    _floats(swing.acceleration),
+                    as_floats(swing.position),
+                    as_floats(swing.velocity),
+                    as_floats(swing.acceleration),
                     swing.yaw,
                     swing_gains,
                 )
@@ -63,8 +63,3 @@ def desired_foot_accelerations(
         else:
             rows.append(_NONE)
     return np.array(rows)
-
-
-def _floats(vector: np.ndarray) -> list[float]:
-    """A 3-vector as Python floats."""
-    return np.asarray(vector, float).tolist()  # type: ignore[no-any-return]

@@ -43,7 +43,7 @@ from wbc.balance.contact_plan import ContactPlan
 from wbc.balance.layer import BalanceOutput
 from wbc.config.cone import ConeParams
 from wbc.config.strategies import WbcQpConfig
-from wbc.constraints.contact_wrench_cone import stance_max_forces, stance_min_force
+from wbc.constraints.contact_wrench_cone import stance_force_bounds
 from wbc.distribution.formulation import InverseDynamicsFormulation
 from wbc.distribution.strategy import StrategyResult
 from wbc.distribution.wrench_qp import vertical_shares
@@ -155,10 +155,8 @@ class WbcQp:
         returns the α of the feet (n_feet,) [-], 0 for a swing foot."""
         omega2, z = balance.omega0**2, float(balance.com[2])
         g = omega2 * z  # the layer's g: ω0² = g / z
-        weight = model.mass * omega2 * z  # m g, as update_cones
-        f_min = stance_min_force(self.cone, weight, contacts)
+        f_min, f_max = stance_force_bounds(self.cone, model.mass, balance, contacts)
         w_act = balance.w_act
-        f_max = stance_max_forces(self.cone, balance.alpha, float(w_act[2]), f_min, contacts)
         formulation = self.formulation
         formulation.set_stance(
             contacts.stance, swing=contacts.swing, min_normal_force=f_min, max_normal_force=f_max

@@ -9,7 +9,8 @@ quoted as CSV quotes them if they hold a comma, a quote or a line break.
 
 from __future__ import annotations
 
-import math
+import csv
+import io
 from collections.abc import Sequence
 from pathlib import Path
 from types import TracebackType
@@ -59,27 +60,20 @@ class Recorder:
     def rows_on_disk(self) -> tuple[int, float]:
         """(rows, first value of the last row) as the file holds them, once it is closed.
 
-        A Ctrl-C (or SIGTERM) that lands inside :meth:`append`, after its write and before its
-        count, leaves one row on disk that :attr:`rows` does not count; this reads the file's
-        last row and counts it then. The file is only read from its end (its last 64 KiB).
+        Counted from the file itself (its complete CSV records after the header), not from
+        :attr:`rows` and :attr:`last_t`: a Ctrl-C (or SIGTERM) can land inside :meth:`append`
+        after its write and before either counter is updated. Reads the whole file, once, at
+        the end of an interrupted run.
         """
-        rows, last_t = self.rows, self.last_t
-        with self.path.open("rb") as f:
-            f.seek(0, 2)
-            size = f.tell()
-            f.seek(max(0, size - 65536))
-            tail = f.read().decode("utf-8", errors="replace")
-        last = tail.rstrip("\n").rsplit("\n", 1)[-1]
-        if size == 0 or last == ",".join(self.columns):
-            return rows, last_t  # the header alone
+        data = self.path.read_bytes()
+        complete = data[: data.rfind(b"\n") + 1].decode("utf-8", errors="replace")
+        records = list(csv.reader(io.StringIO(complete, newline="")))[1:]  # after the header
+        if not records:
+            return 0, float("nan")
         try:
-            t = float(last.split(",", 1)[0])
-        except ValueError:  # not a row this recorder wrote
-            return rows, last_t
-        same = t == last_t or (math.isnan(t) and math.isnan(last_t))
-        if rows == 0 or not same:
-            return rows + 1, t
-        return rows, last_t
+            return len(records), float(records[-1][0])
+        except (IndexError, ValueError):  # an empty or text first column
+            return len(records), float("nan")
 
     def close(self) -> None:
         """Flush and close the file."""

@@ -21,7 +21,7 @@ import pinocchio as pin
 from wbc.config.tasks import SwingFootTaskParams
 from wbc.model.robot_model import RobotModel
 
-__all__ = ["FootGains", "foot_acceleration", "foot_acceleration_values"]
+__all__ = ["FootGains", "as_floats", "foot_acceleration", "foot_acceleration_values"]
 
 
 @dataclass(frozen=True)
@@ -55,9 +55,9 @@ def foot_acceleration(
         foot_acceleration_values(
             model,
             foot,
-            _floats(position),
-            _floats(velocity),
-            _floats(acceleration),
+            as_floats(position),
+            as_floats(velocity),
+            as_floats(acceleration),
             yaw,
             gains,
         )
@@ -94,7 +94,7 @@ def foot_acceleration_values(
     ]
 
 
-def _floats(vector: np.ndarray) -> list[float]:
+def as_floats(vector: np.ndarray) -> list[float]:
     """A 3-vector as Python floats."""
     if type(vector) is np.ndarray and vector.dtype == np.float64:
         return vector.tolist()  # type: ignore[no-any-return]

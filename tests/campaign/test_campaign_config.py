@@ -179,3 +179,28 @@ def test_changed_configuration_gets_new_keys_and_no_old_result(tmp_path: Path) -
     assert len({spec.key, *(c.key for c in changed)}) == 1 + len(changed)
     assert all(ResultStore(tmp_path).get(c) is None for c in changed)
     assert build_spec(campaign, entry, nominal, 3, 40.0).key == spec.key  # reproducible
+
+
+def test_com_push_campaign_is_the_default_pushed_at_the_com_height() -> None:
+    """tasks/campaigns/com_push.yaml: the default campaign with the push's point moved from the
+    phantom's centre to the COM's height (no moment about the COM), checked on the settled
+    stance: MuJoCo's phantom body against Pinocchio's COM, within 1 cm."""
+    import mujoco
+
+    from wbc.sim.runner import prepare_run
+
+    campaign = load_campaign(ROOT / "tasks" / "campaigns" / "com_push.yaml")
+    default = load_campaign(DEFAULT)
+    assert campaign.model_dump(exclude={"name", "push", "source"}) == default.model_dump(
+        exclude={"name", "push", "source"}
+    )
+    assert campaign.push.model_dump(exclude={"point"}) == default.push.model_dump(
+        exclude={"point"}
+    )
+    assert default.push.point == (0.0, 0.0, 0.0) and campaign.push.point[:2] == (0.0, 0.0)
+    spec = build_spec(campaign, campaign.strategies[0], campaign.conditions()[0], 0, 10.0)
+    prepared = prepare_run(spec.scenario_record())
+    plant = prepared.plant
+    body = mujoco.mj_name2id(plant.model, mujoco.mjtObj.mjOBJ_BODY, campaign.push.body)
+    point_world = plant.data.xpos[body] + plant.data.xmat[body].reshape(3, 3) @ campaign.push.point
+    assert abs(point_world[2] - prepared.model.com[2]) < 0.01

@@ -298,6 +298,7 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
             for key in ("robot", "duration", "control", "stance", "pushes", "fall"):
                 assert getattr(scenario, key) == getattr(loaded[0], key), (robot, key)
             assert scenario.controller.icp == loaded[0].controller.icp  # type: ignore[union-attr]
+            assert scenario.controller.stepping == loaded[0].controller.stepping  # type: ignore[union-attr]
 
 
 def test_talos_presets_push_at_a_fifth_of_the_papers_forces() -> None:

@@ -237,8 +237,17 @@ class BalanceLayer:
             cop0 = soles_inner[support].project(xi)
             if p.plan_cop == "t0" and self._cop_last is not None:
                 cop0 = self._cop_last
+            corners = feet.corners_xy if p.step_placement == "capture" else None
             plan = plan_step(
-                t, xi, cop0, w0, p.t_s, feet.centers_xy, float(feet.yaw[support]), p.step_limits
+                t,
+                xi,
+                cop0,
+                w0,
+                p.t_s,
+                feet.centers_xy,
+                float(feet.yaw[support]),
+                p.step_limits,
+                corners,
             )
             if not _captures(plan, feet.corners_xy[plan.support], feet.centers_xy[plan.support]):
                 plan = replace(plan, within_reach=False)

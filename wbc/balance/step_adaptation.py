@@ -13,11 +13,12 @@ foot applies,
 for the time left :math:`T = t_{td} - t`, and the swing foot is sent where that ICP is the
 centre of the new double-support polygon, :math:`X_{step} = 2\\xi_{td} - X_{support}` (two equal,
 parallel soles: the polygon is symmetric about the midpoint of their centres), clipped to the
-reachable box. When the box clips it, an earlier touchdown (not before the minimum swing
-time) can bring the clipped polygon's centre closer to :math:`\\xi_{td}`: the time left is
-chosen on a grid of ``[T_min, T]`` to minimise :math:`\\lVert\\xi_{td}(T) - (X_{support} +
-X_{step}(T))/2\\rVert`, keeping the planned time unless an earlier one is better by more than
-``min_gain``.
+reachable box (or, with ``icp.step_placement: capture``, placed in the box by
+:func:`~wbc.balance.step_planner.place_step`). When the box clips it, an earlier touchdown
+(not before the minimum swing time) can bring the clipped polygon's centre closer to
+:math:`\\xi_{td}`: the time left is chosen on a grid of ``[T_min, T]`` to minimise
+:math:`\\lVert\\xi_{td}(T) - (X_{support} + X_{step}(T))/2\\rVert`, keeping the planned time
+unless an earlier one is better by more than ``min_gain``.
 """
 
 from __future__ import annotations
@@ -28,7 +29,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from wbc.balance.lip import icp_extrapolate
-from wbc.balance.step_planner import clip_step
+from wbc.balance.step_planner import (
+    capture_depth,
+    clip_step,
+    place_steps,
+    sole_half_size,
+    step_depth,
+)
 from wbc.config.balance import StepLimits
 
 __all__ = ["StepUpdate", "adapt_step"]
@@ -44,7 +51,12 @@ class StepUpdate:
         icp_touchdown: predicted ICP at touchdown, :math:`\\xi_{td}` [m] (2,).
         centre: centre of the polygon the step makes, :math:`(X_{support} + X_{step})/2`
             [m] (2,).
-        error: :math:`\\lVert\\xi_{td} - centre\\rVert` [m]; 0 when the box does not clip.
+        error: how far the step leaves :math:`\\xi_{td}` from where the plan wants it [m]; 0
+            when the box does not clip. Without the support sole's corners (``step_placement:
+            clip``) :math:`\\lVert\\xi_{td} - centre\\rVert`; with them (``capture``)
+            :math:`(1 - D)\\,h`, D the :func:`~wbc.balance.step_planner.capture_depth` of
+            :math:`\\xi_{td}` in the step's polygon and h the sole's half width (0 on the segment
+            between the two sole centres).
     """
 
     location: np.ndarray
@@ -65,6 +77,7 @@ def adapt_step(
     support_yaw: float,
     swing: int,
     limits: StepLimits,
+    support_corners_xy: np.ndarray | None = None,
     *,
     grid: int = 16,
     min_gain: float = 1e-3,
@@ -82,11 +95,33 @@ def adapt_step(
         support_xy: support sole centre (2,) [m]; support_yaw: its yaw [rad].
         swing: index of the swing foot (0 left, 1 right).
         limits: the reachable box.
+        support_corners_xy: the support sole's corners (4, 2) [m]: the step is placed by
+            :func:`~wbc.balance.step_planner.place_step` with them (``step_placement:
+            capture``); None: the ideal clipped to the box.
         grid: number of touchdown times tried in ``[t_earliest, t_touchdown]``.
         min_gain: an earlier touchdown is taken only if it reduces the error by this [m].
     """
     t_nominal = max(t_touchdown, t)
     t_first = min(max(t_earliest, t), t_nominal)
+    if support_corners_xy is not None:
+        return _adapt_capture(
+            t,
+            icp_xy,
+            cop_xy,
+            w0,
+            [t_nominal]
+            + (
+                []
+                if t_first >= t_nominal
+                else [t_first + (t_nominal - t_first) * k / grid for k in range(grid)]
+            ),
+            support_xy,
+            support_yaw,
+            swing,
+            limits,
+            support_corners_xy,
+            min_gain,
+        )
 
     def candidate(t_td: float) -> StepUpdate:
         predicted = icp_extrapolate(icp_xy, cop_xy, w0, t_td - t)
@@ -104,3 +139,51 @@ def adapt_step(
         if option.error < best.error - min_gain:
             best = option
     return best
+
+
+def _adapt_capture(
+    t: float,
+    icp_xy: np.ndarray,
+    cop_xy: np.ndarray,
+    w0: float,
+    times: list[float],
+    support_xy: np.ndarray,
+    support_yaw: float,
+    swing: int,
+    limits: StepLimits,
+    support_corners_xy: np.ndarray,
+    min_gain: float,
+) -> StepUpdate:
+    """:func:`adapt_step` with ``step_placement: capture``: the touchdown times ``times`` [s]
+    (the planned one first) all placed at once by :func:`~wbc.balance.step_planner.place_steps`,
+    the error :math:`(1 - D)\\,h`; the planned time is kept unless an earlier one is better by
+    more than ``min_gain`` (the same scan as with the clip)."""
+    support = np.asarray(support_xy, float)
+    cop = np.asarray(cop_xy, float)
+    grow = np.exp(w0 * (np.asarray(times) - t))[:, None]
+    predicted = (np.asarray(icp_xy, float) - cop) * grow + cop  # eq. (7) at each time
+    first = place_steps(predicted[:1], support, support_yaw, swing, limits, support_corners_xy)
+    depth, half = step_depth(predicted[0], support, support_yaw, first[0], support_corners_xy)
+    errors = [max(0.0, 1.0 - depth) * half]
+    locations = first
+    if errors[0] > min_gain and len(times) > 1:
+        rest = place_steps(predicted[1:], support, support_yaw, swing, limits, support_corners_xy)
+        c, s = math.cos(support_yaw), math.sin(support_yaw)
+        to_local = np.array([[c, s], [-s, c]])
+        hx_hy = sole_half_size(support_corners_xy, support, support_yaw)
+        depths = capture_depth(
+            (predicted[1:] - support) @ to_local.T,
+            ((rest - support) @ to_local.T)[:, None, :],
+            hx_hy,
+        )[:, 0]
+        errors += (np.maximum(0.0, 1.0 - depths) * half).tolist()
+        locations = np.vstack([first, rest])
+    best = 0
+    if errors[0] > min_gain:
+        for k in range(1, len(times)):
+            if errors[k] < errors[best] - min_gain:
+                best = k
+    location = locations[best]
+    return StepUpdate(
+        location, times[best], predicted[best], 0.5 * (support + location), errors[best]
+    )

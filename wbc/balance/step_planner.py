@@ -19,6 +19,10 @@ Choices, following §3.1 where it speaks:
 * the ideal step is clipped to a reachable, collision-free box in the support foot's ground frame:
   forward offset in ``[-max_backward, max_forward]`` and lateral separation, on the swing foot's
   side, in ``[min_width, max_width]``. The swing sole lands parallel to the support sole;
+* with ``icp.step_placement: capture`` (:func:`place_step`) a clipped step is moved within the
+  box when the clipped ideal captures the prediction less deeply than another reachable step:
+  the ideal step of a diagonal push is often clipped sideways while its forward part is kept,
+  which leaves the predicted ICP behind the new sole and outside the new polygon;
 * the desired ICP during the step (``icp_target``) is the centre of the polygon the *clipped*
   step makes, :math:`\\xi^{(d)} = (X_{support} + X_{step})/2` (the hull of two equal, parallel
   soles is symmetric about that point), not eq. (7)'s prediction: when the step had to be
@@ -37,7 +41,16 @@ import numpy as np
 from wbc.balance.lip import icp_extrapolate
 from wbc.config.balance import StepLimits
 
-__all__ = ["StepPlan", "clip_step", "plan_step"]
+__all__ = [
+    "StepPlan",
+    "capture_depth",
+    "clip_step",
+    "place_step",
+    "place_steps",
+    "plan_step",
+    "sole_half_size",
+    "step_depth",
+]
 
 
 @dataclass(frozen=True)
@@ -99,6 +112,148 @@ def clip_step(
     )
 
 
+def capture_depth(
+    point_local: np.ndarray, offsets_local: np.ndarray, half_size: tuple[float, float]
+) -> np.ndarray:
+    """How deep ``point_local`` lies in the double-support polygon that each step offset makes
+    [-], all in the support sole's frame (origin at its centre).
+
+    The polygon is the hull of the support sole S (half length and width ``half_size`` [m])
+    and the same sole moved by the offset d, :math:`S \\oplus [0, d]`; with the sole's gauge
+    :math:`g(v) = \\max(|v_x|/h_x, |v_y|/h_y)` the depth is
+
+    .. math:: D(d) = 1 - \\min_{s \\in [0, 1]} g(q - s\\,d)
+
+    1 on the segment between the sole centres, 0 on the polygon's boundary, negative outside.
+    :math:`g(q - s d)` is convex and piecewise linear in s, so its minimum is at s = 0, s = 1,
+    a zero of one term (:math:`s = q_x/d_x`, :math:`q_y/d_y`) or a crossing of the two
+    (:math:`(q_x - s d_x)/h_x = \\pm (q_y - s d_y)/h_y`): all are evaluated, exactly.
+
+    Shapes: points (..., 2) and offsets (..., n, 2) broadcast to depths (..., n); one point
+    (2,) with offsets (n, 2) gives (n,)."""
+    q = np.asarray(point_local, float)
+    d = np.asarray(offsets_local, float)
+    hx, hy = half_size
+    ax, ay = q[..., None, 0:1] / hx, q[..., None, 1:2] / hy  # (..., 1, 1)
+    bx, by = d[..., 0:1] / hx, d[..., 1:2] / hy  # (..., n, 1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        roots = np.concatenate([ax / bx, ay / by, (ax - ay) / (bx - by), (ax + ay) / (bx + by)], -1)
+    s = np.clip(np.nan_to_num(roots, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)
+    s = np.concatenate([s, np.zeros_like(bx), np.ones_like(bx)], -1)  # (..., n, 6)
+    gauge = np.maximum(np.abs(ax - s * bx), np.abs(ay - s * by))
+    return 1.0 - gauge.min(axis=-1)
+
+
+def sole_half_size(
+    corners_xy: np.ndarray, centre_xy: np.ndarray, yaw: float
+) -> tuple[float, float]:
+    """Half length and half width [m] of a sole rectangle from its corners (4, 2), centre (2,)
+    and yaw [rad], all in the world's ground plane."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    d = np.asarray(corners_xy, float) - np.asarray(centre_xy, float)
+    return (
+        float(np.max(np.abs(c * d[:, 0] + s * d[:, 1]))),
+        float(np.max(np.abs(-s * d[:, 0] + c * d[:, 1]))),
+    )
+
+
+def step_depth(
+    point_xy: np.ndarray,
+    support_xy: np.ndarray,
+    support_yaw: float,
+    location_xy: np.ndarray,
+    support_corners_xy: np.ndarray,
+) -> tuple[float, float]:
+    """:func:`capture_depth` of ``point_xy`` in the polygon a step to ``location_xy`` makes
+    (world, [m]) [-], and the support sole's smaller half size [m]."""
+    support = np.asarray(support_xy, float)
+    half = sole_half_size(support_corners_xy, support, support_yaw)
+    c, s = math.cos(support_yaw), math.sin(support_yaw)
+    to_local = np.array([[c, s], [-s, c]])
+    offset = (np.asarray(location_xy, float) - support) @ to_local.T
+    q = (np.asarray(point_xy, float) - support) @ to_local.T
+    return float(capture_depth(q, offset[None, :], half)[0]), min(half)
+
+
+def place_step(
+    predicted_xy: np.ndarray,
+    support_xy: np.ndarray,
+    support_yaw: float,
+    swing: int,
+    limits: StepLimits,
+    support_corners_xy: np.ndarray | None = None,
+    *,
+    depth_goal: float = 0.5,
+    tolerance: float = 0.05,
+) -> np.ndarray:
+    """The swing sole's centre [m] (2,) for a predicted touchdown ICP :math:`\\xi`.
+
+    The paper's step :math:`X = 2\\xi - X_{support}` (ξ at the centre of the new polygon),
+    clipped to the box (:func:`clip_step`). Without ``support_corners_xy`` (the support sole's
+    corners, world (4, 2)) that clipped step is the answer. With them, when the box clips, the
+    step is chosen among 21 points of the box, evenly from the clipped ideal to the clipped ξ
+    (the step that puts ξ on the new sole), by the :func:`capture_depth` D of ξ in the
+    polygon each makes: of the steps whose D is at least :math:`\\min(D_{best}, D_{goal})` −
+    ``tolerance``, the one nearest the ideal. So the clipped ideal is kept whenever ξ lies at
+    least about half a sole inside its polygon (``depth_goal`` 0.5, in the sole's gauge) or as
+    deep as any reachable step gets it; otherwise the sole moves the least toward ξ that gets
+    it there (a diagonal push clipped sideways lands the sole beside the ICP, not ahead of it).
+    """
+    if support_corners_xy is None:
+        ideal = 2.0 * np.asarray(predicted_xy, float) - np.asarray(support_xy, float)
+        return clip_step(ideal, support_xy, support_yaw, swing, limits)
+    return place_steps(
+        np.asarray(predicted_xy, float)[None, :],
+        support_xy,
+        support_yaw,
+        swing,
+        limits,
+        support_corners_xy,
+        depth_goal=depth_goal,
+        tolerance=tolerance,
+    )[0]
+
+
+def place_steps(
+    predicted_xy: np.ndarray,
+    support_xy: np.ndarray,
+    support_yaw: float,
+    swing: int,
+    limits: StepLimits,
+    support_corners_xy: np.ndarray,
+    *,
+    depth_goal: float = 0.5,
+    tolerance: float = 0.05,
+) -> np.ndarray:
+    """:func:`place_step` with its support sole's corners for m predicted ICPs at once (m, 2)
+    [m] (the step adaptation's touchdown times): the swing sole's centres (m, 2) [m]."""
+    support = np.asarray(support_xy, float)
+    hx, hy = sole_half_size(support_corners_xy, support, support_yaw)
+    c, s = math.cos(support_yaw), math.sin(support_yaw)
+    to_local = np.array([[c, s], [-s, c]])  # rows: the sole's forward and lateral axes
+    q = (np.asarray(predicted_xy, float) - support) @ to_local.T  # (m, 2)
+    side = 1.0 if swing == 0 else -1.0
+    lateral = sorted((side * limits.min_width, side * limits.max_width))
+    low = np.array([-limits.max_backward, lateral[0]])
+    high = np.array([limits.max_forward, lateral[1]])
+    ideal = 2.0 * q
+    clipped = np.clip(ideal, low, high)  # = clip_step, in the sole's frame
+    if np.array_equal(clipped, ideal):  # every ideal step is reachable: the paper's steps
+        return support + ideal @ to_local
+    onto = np.clip(q, low, high)
+    offsets = clipped[:, None, :] + _PATH[None, :, None] * (onto - clipped)[:, None, :]
+    depth = capture_depth(q, offsets, (hx, hy))  # (m, n)
+    goal = np.minimum(depth.max(axis=1), depth_goal) - tolerance
+    distance = np.sum((offsets - ideal[:, None, :]) ** 2, axis=-1)
+    distance[depth < goal[:, None]] = np.inf
+    chosen = offsets[np.arange(len(q)), np.argmin(distance, axis=1)]
+    return support + chosen @ to_local
+
+
+#: the candidates of :func:`place_steps`, from the clipped ideal (0) to the clipped ICP (1)
+_PATH = np.linspace(0.0, 1.0, 21)
+
+
 def plan_step(
     t0: float,
     icp_t0: np.ndarray,
@@ -108,6 +263,7 @@ def plan_step(
     feet_xy: np.ndarray,
     support_yaw: float,
     limits: StepLimits,
+    feet_corners_xy: np.ndarray | None = None,
 ) -> StepPlan:
     """Plan the step (see module docstring).
 
@@ -120,13 +276,16 @@ def plan_step(
         feet_xy: foot centres (2, 2) [m], index 0 left.
         support_yaw: yaw of the support foot [rad].
         limits: reachable box.
+        feet_corners_xy: the soles' corners (2, 4, 2) [m] for ``step_placement: capture``
+            (:func:`place_step`); None: the ideal step clipped to the box.
     """
     distances = np.linalg.norm(feet_xy - icp_t0, axis=1)
     support = int(np.argmin(distances))
     swing = 1 - support
     target = icp_extrapolate(icp_t0, cop_t0, w0, t_s)
     ideal = 2.0 * target - feet_xy[support]
-    location = clip_step(ideal, feet_xy[support], support_yaw, swing, limits)
+    corners = None if feet_corners_xy is None else feet_corners_xy[support]
+    location = place_step(target, feet_xy[support], support_yaw, swing, limits, corners)
     return StepPlan(
         t0=t0,
         support=support,

@@ -237,6 +237,7 @@ class BalanceController:
                 feet.centers_xy[s],
                 float(feet.yaw[s]),
                 self.layer.params.step_limits,
+                feet.corners_xy[s] if self.layer.params.step_placement == "capture" else None,
             )
             if adapted is not plan:
                 self.layer.adapt_plan(adapted)

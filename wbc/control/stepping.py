@@ -76,6 +76,7 @@ class SteppingLogic:
         support_xy: np.ndarray,
         support_yaw: float,
         limits: StepLimits,
+        support_corners_xy: np.ndarray | None = None,
     ) -> StepPlan:
         """With ``adaptation: icp``, ``plan`` updated from the measured ICP during the weight
         shift and the swing (:func:`~wbc.balance.step_adaptation.adapt_step`), the swing sent
@@ -89,6 +90,8 @@ class SteppingLogic:
             w0: LIP frequency [1/s].
             support_xy: support sole centre (2,) [m]; support_yaw: its yaw [rad].
             limits: the reachable step box.
+            support_corners_xy: the support sole's corners (4, 2) [m] for ``step_placement:
+                capture``; None: the ideal step clipped to the box.
         """
         p = self.params
         if p.adaptation == "none" or self.phase not in (Phase.WEIGHT_SHIFT, Phase.SWING):
@@ -111,6 +114,7 @@ class SteppingLogic:
             support_yaw,
             plan.swing,
             limits,
+            support_corners_xy,
         )
         moved = math.hypot(*(update.location - plan.step_location))
         if max(moved, abs(update.t_touchdown - plan.t_touchdown)) <= p.adaptation_threshold:

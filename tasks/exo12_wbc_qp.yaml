@@ -74,6 +74,8 @@ controller:
     disturbance: observed     # the COP answers a push at once (README: the disturbance observer)
   stepping:
     swing_duration: 0.3       # [s]
+    adaptation: icp           # the step follows the measured ICP during the swing (README)
+    placement: capture        # a clipped step lands where it captures the ICP (README)
 pushes:
   - body: phantom
     force: [80.0, 0.0, 0.0]      # paper 100 N forward x 0.8 [N]

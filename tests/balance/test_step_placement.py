@@ -1,4 +1,4 @@
-"""Capture-aware step placement (``icp.step_placement: capture``,
+"""Capture-aware step placement (``stepping.placement: capture``,
 ``wbc.balance.step_planner.place_step`` and ``capture_depth``).
 
 The depth is checked against an independent construction: scipy's convex hull of the eight

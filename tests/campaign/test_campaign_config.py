@@ -194,9 +194,7 @@ def test_com_push_campaign_is_the_default_pushed_at_the_com_height() -> None:
     assert campaign.model_dump(exclude={"name", "push", "source"}) == default.model_dump(
         exclude={"name", "push", "source"}
     )
-    assert campaign.push.model_dump(exclude={"point"}) == default.push.model_dump(
-        exclude={"point"}
-    )
+    assert campaign.push.model_dump(exclude={"point"}) == default.push.model_dump(exclude={"point"})
     assert default.push.point == (0.0, 0.0, 0.0) and campaign.push.point[:2] == (0.0, 0.0)
     spec = build_spec(campaign, campaign.strategies[0], campaign.conditions()[0], 0, 10.0)
     prepared = prepare_run(spec.scenario_record())

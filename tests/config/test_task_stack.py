@@ -291,6 +291,9 @@ def test_qp_presets_spell_out_every_knob_at_its_default(robot: str) -> None:
     }
 
 
+PER_STRATEGY = {"adaptation", "placement"}  # the stepping keys the presets choose per strategy
+
+
 def test_presets_share_the_scenario_but_the_controller() -> None:
     for robot in ("exo12", "talos_legs"):
         loaded = [load_scenario(ROOT / "tasks" / f"{robot}_{s}.yaml") for s in STRATEGIES]
@@ -298,7 +301,16 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
             for key in ("robot", "duration", "control", "stance", "pushes", "fall"):
                 assert getattr(scenario, key) == getattr(loaded[0], key), (robot, key)
             assert scenario.controller.icp == loaded[0].controller.icp  # type: ignore[union-attr]
-            assert scenario.controller.stepping == loaded[0].controller.stepping  # type: ignore[union-attr]
+            stepping = scenario.controller.stepping  # type: ignore[union-attr]
+            first = loaded[0].controller.stepping  # type: ignore[union-attr]
+            # wbc_qp steps with the ICP adaptation and the capture placement (README), the
+            # others with the paper's open-loop step; everything else is shared
+            assert stepping.model_dump(exclude=PER_STRATEGY) == first.model_dump(
+                exclude=PER_STRATEGY
+            )
+            wbc = scenario.controller.strategy == "wbc_qp"  # type: ignore[union-attr]
+            expected = ("icp", "capture") if wbc else ("none", "clip")
+            assert (stepping.adaptation, stepping.placement) == expected, (robot, stepping)
 
 
 def test_talos_presets_push_at_a_fifth_of_the_papers_forces() -> None:

@@ -158,11 +158,17 @@ class BalanceLayer:
     Args:
         mass: total mass [kg].
         params: layer parameters.
+        step_placement: ``clip`` or ``capture``, the stepping's ``placement``
+            (:class:`~wbc.config.stepping.SteppingParams`): how the plan at t0 places a step
+            the box clips (:func:`~wbc.balance.step_planner.place_step`).
     """
 
-    def __init__(self, mass: float, params: BalanceParams | None = None) -> None:
+    def __init__(
+        self, mass: float, params: BalanceParams | None = None, step_placement: str = "clip"
+    ) -> None:
         self.mass = mass
         self.params = params or BalanceParams()
+        self.step_placement = step_placement
         self.plan: StepPlan | None = None
         self.z_ref: float | None = None
         self._alpha_last: float | None = None  # α₀
@@ -237,7 +243,7 @@ class BalanceLayer:
             cop0 = soles_inner[support].project(xi)
             if p.plan_cop == "t0" and self._cop_last is not None:
                 cop0 = self._cop_last
-            corners = feet.corners_xy if p.step_placement == "capture" else None
+            corners = feet.corners_xy if self.step_placement == "capture" else None
             plan = plan_step(
                 t,
                 xi,

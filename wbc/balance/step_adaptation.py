@@ -13,7 +13,7 @@ foot applies,
 for the time left :math:`T = t_{td} - t`, and the swing foot is sent where that ICP is the
 centre of the new double-support polygon, :math:`X_{step} = 2\\xi_{td} - X_{support}` (two equal,
 parallel soles: the polygon is symmetric about the midpoint of their centres), clipped to the
-reachable box (or, with ``icp.step_placement: capture``, placed in the box by
+reachable box (or, with ``stepping.placement: capture``, placed in the box by
 :func:`~wbc.balance.step_planner.place_step`). When the box clips it, an earlier touchdown
 (not before the minimum swing time) can bring the clipped polygon's centre closer to
 :math:`\\xi_{td}`: the time left is chosen on a grid of ``[T_min, T]`` to minimise
@@ -52,7 +52,7 @@ class StepUpdate:
         centre: centre of the polygon the step makes, :math:`(X_{support} + X_{step})/2`
             [m] (2,).
         error: how far the step leaves :math:`\\xi_{td}` from where the plan wants it [m]; 0
-            when the box does not clip. Without the support sole's corners (``step_placement:
+            when the box does not clip. Without the support sole's corners (``placement:
             clip``) :math:`\\lVert\\xi_{td} - centre\\rVert`; with them (``capture``)
             :math:`(1 - D)\\,h`, D the :func:`~wbc.balance.step_planner.capture_depth` of
             :math:`\\xi_{td}` in the step's polygon and h the sole's half width (0 on the segment
@@ -96,7 +96,7 @@ def adapt_step(
         swing: index of the swing foot (0 left, 1 right).
         limits: the reachable box.
         support_corners_xy: the support sole's corners (4, 2) [m]: the step is placed by
-            :func:`~wbc.balance.step_planner.place_step` with them (``step_placement:
+            :func:`~wbc.balance.step_planner.place_step` with them (``placement:
             capture``); None: the ideal clipped to the box.
         grid: number of touchdown times tried in ``[t_earliest, t_touchdown]``.
         min_gain: an earlier touchdown is taken only if it reduces the error by this [m].
@@ -154,7 +154,7 @@ def _adapt_capture(
     support_corners_xy: np.ndarray,
     min_gain: float,
 ) -> StepUpdate:
-    """:func:`adapt_step` with ``step_placement: capture``: the touchdown times ``times`` [s]
+    """:func:`adapt_step` with ``placement: capture``: the touchdown times ``times`` [s]
     (the planned one first) all placed at once by :func:`~wbc.balance.step_planner.place_steps`,
     the error :math:`(1 - D)\\,h`; the planned time is kept unless an earlier one is better by
     more than ``min_gain`` (the same scan as with the clip)."""

@@ -19,7 +19,7 @@ Choices, following §3.1 where it speaks:
 * the ideal step is clipped to a reachable, collision-free box in the support foot's ground frame:
   forward offset in ``[-max_backward, max_forward]`` and lateral separation, on the swing foot's
   side, in ``[min_width, max_width]``. The swing sole lands parallel to the support sole;
-* with ``icp.step_placement: capture`` (:func:`place_step`) a clipped step is moved within the
+* with ``stepping.placement: capture`` (:func:`place_step`) a clipped step is moved within the
   box when the clipped ideal captures the prediction less deeply than another reachable step:
   the ideal step of a diagonal push is often clipped sideways while its forward part is kept,
   which leaves the predicted ICP behind the new sole and outside the new polygon;
@@ -276,7 +276,7 @@ def plan_step(
         feet_xy: foot centres (2, 2) [m], index 0 left.
         support_yaw: yaw of the support foot [rad].
         limits: reachable box.
-        feet_corners_xy: the soles' corners (2, 4, 2) [m] for ``step_placement: capture``
+        feet_corners_xy: the soles' corners (2, 4, 2) [m] for ``placement: capture``
             (:func:`place_step`); None: the ideal step clipped to the box.
     """
     distances = np.linalg.norm(feet_xy - icp_t0, axis=1)

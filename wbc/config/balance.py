@@ -65,12 +65,6 @@ class BalanceParams(Record):
             it with that α). ``open_loop`` is the default: the shipped QP presets fall with
             ``closed_loop``, and it trades better capture in most directions for worse in a few
             (measured in the README).
-        step_placement: where a step lands when the box clips eq. (7)'s ideal step
-            :math:`2\\xi - X_{support}`: ``clip`` (the ideal clipped to the box, the controller
-            before) or ``capture`` (the clipped ideal while it captures the predicted ICP about
-            as deeply as any step in the box can, else the box's step that captures it deepest:
-            :func:`wbc.balance.step_planner.place_step`). The plan at t0 and the step
-            adaptation both use it.
         plan_cop: the COP :math:`X_{COP,0}` of eq. (7): ``support_sole``, the support sole's
             (inner) point nearest the ICP at t0 — the COP single support can hold during the
             step — or ``t0``, the COP applied at t0 (§3.1's wording; in double support it lies
@@ -146,7 +140,6 @@ class BalanceParams(Record):
     alpha_blend: NonNegativeFloat = 0.1
     mode: Literal["open_loop", "closed_loop"] = "open_loop"
     plan_cop: Literal["support_sole", "t0"] = "support_sole"
-    step_placement: Literal["clip", "capture"] = "clip"
     alpha_rate: PositiveFloat = 5.0
     alpha_shift_rate: PositiveFloat = 10.0
     alpha_min: number(ge=0, lt=0.5) = 0.1

@@ -35,6 +35,12 @@ class SteppingParams(Record):
             (:func:`wbc.balance.step_adaptation.adapt_step`), the swing sent to the new point
             (:class:`wbc.balance.swing.RetargetedSwing`) and the layer's desired ICP moved to the
             new polygon's centre.
+        placement: where a step lands when the box clips eq. (7)'s ideal step
+            :math:`2\\xi - X_{support}`: ``clip`` (the ideal clipped to the box, the controller
+            before) or ``capture`` (the clipped ideal while it captures the predicted ICP at
+            least half a sole deep, else the reachable step nearest the ideal that does, or
+            that captures it deepest: :func:`wbc.balance.step_planner.place_step`). The layer's
+            plan at t0 and the adaptation both use it.
         adaptation_min_swing: with ``icp``, the shortest swing (lift-off to touchdown) the
             adaptation may shorten a step to [s].
         adaptation_threshold: ... the swing is sent to a new point only when it moves by more
@@ -56,6 +62,7 @@ class SteppingParams(Record):
     landing_time: PositiveFloat = 0.3
     landing_speed: PositiveFloat = 0.2
     adaptation: Literal["none", "icp"] = "none"
+    placement: Literal["clip", "capture"] = "clip"
     adaptation_min_swing: PositiveFloat = 0.25
     adaptation_threshold: PositiveFloat = 0.001
     max_steps: PositiveInt | None = None

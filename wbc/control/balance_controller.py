@@ -71,8 +71,8 @@ class BalanceController:
         self.strategy = strategy
         self.policy = failure if isinstance(failure, FailurePolicy) else FailurePolicy(failure)
         self.policy.attach(strategy)
-        self.layer = BalanceLayer(model.mass, balance)
-        self.stepping = SteppingLogic(model.mass * self.layer.params.g, stepping)
+        self.stepping = SteppingLogic(model.mass * (balance or BalanceParams()).g, stepping)
+        self.layer = BalanceLayer(model.mass, balance, self.stepping.params.placement)
         self.half_size = model.robot.sole_half_size()
         self._local_corners = sole_corners_local(self.half_size)
         # Per leg: the hip joint (first of the chain) and the ankle joint (last but one: the two
@@ -237,7 +237,7 @@ class BalanceController:
                 feet.centers_xy[s],
                 float(feet.yaw[s]),
                 self.layer.params.step_limits,
-                feet.corners_xy[s] if self.layer.params.step_placement == "capture" else None,
+                feet.corners_xy[s] if self.stepping.params.placement == "capture" else None,
             )
             if adapted is not plan:
                 self.layer.adapt_plan(adapted)

@@ -90,7 +90,7 @@ class SteppingLogic:
             w0: LIP frequency [1/s].
             support_xy: support sole centre (2,) [m]; support_yaw: its yaw [rad].
             limits: the reachable step box.
-            support_corners_xy: the support sole's corners (4, 2) [m] for ``step_placement:
+            support_corners_xy: the support sole's corners (4, 2) [m] for ``placement:
                 capture``; None: the ideal step clipped to the box.
         """
         p = self.params

@@ -29,13 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wbc.balance.lip import icp_extrapolate
-from wbc.balance.step_planner import (
-    capture_depth,
-    clip_step,
-    place_steps,
-    sole_half_size,
-    step_depth,
-)
+from wbc.balance.step_planner import clip_step, placements
 from wbc.config.balance import StepLimits
 
 __all__ = ["StepUpdate", "adapt_step"]
@@ -155,35 +149,21 @@ def _adapt_capture(
     min_gain: float,
 ) -> StepUpdate:
     """:func:`adapt_step` with ``placement: capture``: the touchdown times ``times`` [s]
-    (the planned one first) all placed at once by :func:`~wbc.balance.step_planner.place_steps`,
+    (the planned one first) all placed at once by :func:`~wbc.balance.step_planner.placements`,
     the error :math:`(1 - D)\\,h`; the planned time is kept unless an earlier one is better by
     more than ``min_gain`` (the same scan as with the clip)."""
-    support = np.asarray(support_xy, float)
     cop = np.asarray(cop_xy, float)
     grow = np.exp(w0 * (np.asarray(times) - t))[:, None]
     predicted = (np.asarray(icp_xy, float) - cop) * grow + cop  # eq. (7) at each time
-    first = place_steps(predicted[:1], support, support_yaw, swing, limits, support_corners_xy)
-    depth, half = step_depth(predicted[0], support, support_yaw, first[0], support_corners_xy)
-    errors = [max(0.0, 1.0 - depth) * half]
-    locations = first
-    if errors[0] > min_gain and len(times) > 1:
-        rest = place_steps(predicted[1:], support, support_yaw, swing, limits, support_corners_xy)
-        c, s = math.cos(support_yaw), math.sin(support_yaw)
-        to_local = np.array([[c, s], [-s, c]])
-        hx_hy = sole_half_size(support_corners_xy, support, support_yaw)
-        depths = capture_depth(
-            (predicted[1:] - support) @ to_local.T,
-            ((rest - support) @ to_local.T)[:, None, :],
-            hx_hy,
-        )[:, 0]
-        errors += (np.maximum(0.0, 1.0 - depths) * half).tolist()
-        locations = np.vstack([first, rest])
+    locations, depths, half = placements(
+        predicted, support_xy, support_yaw, swing, limits, support_corners_xy
+    )
+    errors = (np.maximum(0.0, 1.0 - depths) * half).tolist()
     best = 0
     if errors[0] > min_gain:
         for k in range(1, len(times)):
             if errors[k] < errors[best] - min_gain:
                 best = k
     location = locations[best]
-    return StepUpdate(
-        location, times[best], predicted[best], 0.5 * (support + location), errors[best]
-    )
+    centre = 0.5 * (np.asarray(support_xy, float) + location)
+    return StepUpdate(location, times[best], predicted[best], centre, errors[best])

@@ -47,6 +47,7 @@ __all__ = [
     "clip_step",
     "place_step",
     "place_steps",
+    "placements",
     "plan_step",
     "sole_half_size",
     "step_depth",
@@ -133,14 +134,16 @@ def capture_depth(
     (2,) with offsets (n, 2) gives (n,)."""
     q = np.asarray(point_local, float)
     d = np.asarray(offsets_local, float)
-    hx, hy = half_size
-    ax, ay = q[..., None, 0:1] / hx, q[..., None, 1:2] / hy  # (..., 1, 1)
-    bx, by = d[..., 0:1] / hx, d[..., 1:2] / hy  # (..., n, 1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        roots = np.concatenate([ax / bx, ay / by, (ax - ay) / (bx - by), (ax + ay) / (bx + by)], -1)
-    s = np.clip(np.nan_to_num(roots, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)
-    s = np.concatenate([s, np.zeros_like(bx), np.ones_like(bx)], -1)  # (..., n, 6)
-    gauge = np.maximum(np.abs(ax - s * bx), np.abs(ay - s * by))
+    scale = np.array([1.0 / half_size[0], 1.0 / half_size[1]])
+    a = (q * scale)[..., None, :]  # (..., 1, 2): the gauge's terms are |a - s b|
+    b = d * scale  # (..., n, 2)
+    num = np.concatenate([a, a[..., :1] - a[..., 1:], a[..., :1] + a[..., 1:]], axis=-1)
+    den = np.concatenate([b, b[..., :1] - b[..., 1:], b[..., :1] + b[..., 1:]], axis=-1)
+    s = np.zeros((*np.broadcast_shapes(num.shape, den.shape)[:-1], 6))  # s = 0 ...
+    s[..., 1] = 1.0  # ... s = 1, and the four roots (0 where a term does not depend on s)
+    np.divide(num, den, out=s[..., 2:], where=den != 0.0)
+    np.clip(s, 0.0, 1.0, out=s)
+    gauge = np.maximum(np.abs(a[..., 0:1] - s * b[..., 0:1]), np.abs(a[..., 1:2] - s * b[..., 1:2]))
     return 1.0 - gauge.min(axis=-1)
 
 
@@ -227,6 +230,31 @@ def place_steps(
 ) -> np.ndarray:
     """:func:`place_step` with its support sole's corners for m predicted ICPs at once (m, 2)
     [m] (the step adaptation's touchdown times): the swing sole's centres (m, 2) [m]."""
+    return placements(
+        predicted_xy,
+        support_xy,
+        support_yaw,
+        swing,
+        limits,
+        support_corners_xy,
+        depth_goal=depth_goal,
+        tolerance=tolerance,
+    )[0]
+
+
+def placements(
+    predicted_xy: np.ndarray,
+    support_xy: np.ndarray,
+    support_yaw: float,
+    swing: int,
+    limits: StepLimits,
+    support_corners_xy: np.ndarray,
+    *,
+    depth_goal: float = 0.5,
+    tolerance: float = 0.05,
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """:func:`place_steps`' steps (m, 2) [m], with the :func:`capture_depth` of each predicted
+    ICP in the polygon its step makes (m,) [-] and the support sole's smaller half size [m]."""
     support = np.asarray(support_xy, float)
     hx, hy = sole_half_size(support_corners_xy, support, support_yaw)
     c, s = math.cos(support_yaw), math.sin(support_yaw)
@@ -238,16 +266,17 @@ def place_steps(
     high = np.array([limits.max_forward, lateral[1]])
     ideal = 2.0 * q
     clipped = np.clip(ideal, low, high)  # = clip_step, in the sole's frame
-    if np.array_equal(clipped, ideal):  # every ideal step is reachable: the paper's steps
-        return support + ideal @ to_local
+    if np.array_equal(clipped, ideal):  # every ideal step is reachable: the paper's steps,
+        return support + ideal @ to_local, np.ones(len(q)), min(hx, hy)  # ξ on the segment
     onto = np.clip(q, low, high)
     offsets = clipped[:, None, :] + _PATH[None, :, None] * (onto - clipped)[:, None, :]
     depth = capture_depth(q, offsets, (hx, hy))  # (m, n)
     goal = np.minimum(depth.max(axis=1), depth_goal) - tolerance
     distance = np.sum((offsets - ideal[:, None, :]) ** 2, axis=-1)
     distance[depth < goal[:, None]] = np.inf
-    chosen = offsets[np.arange(len(q)), np.argmin(distance, axis=1)]
-    return support + chosen @ to_local
+    index = np.argmin(distance, axis=1)
+    rows = np.arange(len(q))
+    return support + offsets[rows, index] @ to_local, depth[rows, index], min(hx, hy)
 
 
 #: the candidates of :func:`place_steps`, from the clipped ideal (0) to the clipped ICP (1)

@@ -85,8 +85,6 @@ controller:
     disturbance: observed     # the COP answers a push at once (README: the disturbance observer)
   stepping:
     swing_duration: 0.3       # [s]
-    adaptation: icp           # the step follows the measured ICP during the swing (README)
-    placement: capture        # a clipped step lands where it captures the ICP (README)
 pushes:
   - body: base_link
     force: [20.0, 0.0, 0.0]      # paper 100 N forward x 0.20 [N]

@@ -303,13 +303,13 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
             assert scenario.controller.icp == loaded[0].controller.icp  # type: ignore[union-attr]
             stepping = scenario.controller.stepping  # type: ignore[union-attr]
             first = loaded[0].controller.stepping  # type: ignore[union-attr]
-            # wbc_qp steps with the ICP adaptation and the capture placement (README), the
-            # others with the paper's open-loop step; everything else is shared
+            # exo12's wbc_qp steps with the ICP adaptation and the capture placement (README),
+            # the others with the paper's open-loop step; everything else is shared
             assert stepping.model_dump(exclude=PER_STRATEGY) == first.model_dump(
                 exclude=PER_STRATEGY
             )
-            wbc = scenario.controller.strategy == "wbc_qp"  # type: ignore[union-attr]
-            expected = ("icp", "capture") if wbc else ("none", "clip")
+            adapted = robot == "exo12" and scenario.controller.strategy == "wbc_qp"  # type: ignore[union-attr]
+            expected = ("icp", "capture") if adapted else ("none", "clip")
             assert (stepping.adaptation, stepping.placement) == expected, (robot, stepping)
 
 

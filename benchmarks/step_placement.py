@@ -4,8 +4,9 @@ against capture, and the whole ``wbc_qp`` tick during a clipped step in the clos
 1. ``adapt_step`` alone, as one tick of the adaptation calls it (17 touchdown times), on a
    diagonal push whose ideal step the box clips (exo12's sole and step box).
 2. ``BalanceController.compute`` of the exo12 ``wbc_qp`` preset, pushed 40 N s at 337.5° on the
-   phantom, per tick of the weight shift and the swing and per tick of the rest (the plant
-   step is not timed), with ``placement: clip`` and ``capture``.
+   phantom (the default campaign's run, 1.2 s), per tick of the weight shift and the swing and
+   per tick of the rest (the plant step is not timed), with ``placement: clip`` and
+   ``capture``.
 
 Run: ``python benchmarks/step_placement.py [--repeat N]``
 """
@@ -14,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import gc
-import math
 import time
 from pathlib import Path
 
@@ -22,11 +22,12 @@ import numpy as np
 
 from wbc.balance.contact_plan import Phase
 from wbc.balance.step_adaptation import adapt_step
+from wbc.campaign.spec import build_spec
 from wbc.config.balance import StepLimits
-from wbc.config.scenario import load_scenario
+from wbc.config.campaign import load_campaign
 from wbc.sim.runner import prepare_run
 
-PRESET = Path(__file__).resolve().parents[1] / "tasks" / "exo12_wbc_qp.yaml"
+DEFAULT = Path(__file__).resolve().parents[1] / "tasks" / "campaigns" / "default.yaml"
 
 
 def _stats(values_us: np.ndarray) -> str:
@@ -52,20 +53,13 @@ def isolated(repeat: int) -> None:
 
 
 def closed_loop(placement: str) -> None:
-    scenario = load_scenario(PRESET)
-    theta, impulse, duration = math.radians(337.5), 40.0, 0.1
-    force = (impulse / duration * math.cos(theta), impulse / duration * math.sin(theta), 0.0)
-    push = scenario.pushes[0].model_copy(
-        update={"force": force, "start": 0.3, "duration": duration, "point": (0.0, 0.0, 0.0)}
-    )
+    campaign = load_campaign(DEFAULT)
+    entry = next(e for e in campaign.strategies if e.strategy == "wbc_qp")
+    scenario = build_spec(campaign, entry, campaign.condition, 15, 40.0).scenario_record()
     controller = scenario.controller
     stepping = controller.stepping.model_copy(update={"placement": placement})
     scenario = scenario.model_copy(
-        update={
-            "pushes": (push,),
-            "duration": 1.2,
-            "controller": controller.model_copy(update={"stepping": stepping}),
-        }
+        update={"duration": 1.2, "controller": controller.model_copy(update={"stepping": stepping})}
     )
     prepared = prepare_run(scenario)
     plant, run = prepared.plant, prepared.controller

@@ -21,7 +21,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
-from scipy.spatial import ConvexHull
+from support_geometry import depth_in_hull, sole_corners
 
 from wbc.balance.contact_plan import Phase
 from wbc.config.scenario import load_scenario
@@ -32,31 +32,6 @@ SCENARIO = Path(__file__).resolve().parents[2] / "tasks" / "paper_scenarios.yaml
 # The paper's forces (x right, y forward) in world axes (x forward, y left); see the scenario.
 PAPER_FORCES = ((100.0, 0.0, 0.0), (100.0, -100.0, 0.0), (350.0, 0.0, 0.0))
 PUSH_3_START = 5.0
-
-
-def _sole_corners(data: mujoco.MjData, site: int, half: tuple[float, float]) -> np.ndarray:
-    R = data.site_xmat[site].reshape(3, 3)
-    local = np.array([[1, 1, 0], [-1, 1, 0], [-1, -1, 0], [1, -1, 0]]) * [half[0], half[1], 0]
-    return (data.site_xpos[site] + local @ R.T)[:, :2]
-
-
-def _area_centroid(points: np.ndarray) -> np.ndarray:
-    v = points[ConvexHull(points).vertices]
-    total, moment = 0.0, np.zeros(2)
-    for i in range(1, len(v) - 1):
-        u, w = v[i] - v[0], v[i + 1] - v[0]
-        area = 0.5 * abs(u[0] * w[1] - u[1] * w[0])
-        total += area
-        moment += area * (v[0] + v[i] + v[i + 1]) / 3
-    return moment / total
-
-
-def _depth_in_sz(points: np.ndarray, p: np.ndarray, ratio: float = 0.7) -> float:
-    """Distance [m] of p inside the hull of ``points`` scaled by ``ratio`` about its centroid
-    (positive inside: the smallest distance to an edge line; negative outside)."""
-    c = _area_centroid(points)
-    sz = ConvexHull(c + ratio * (points - c))
-    return float(-np.max(sz.equations[:, :2] @ p + sz.equations[:, 2]))
 
 
 @pytest.fixture(scope="module")
@@ -89,8 +64,8 @@ def run() -> dict[str, object]:
         com, vcom = data.subtree_com[0].copy(), data.subtree_linvel[0].copy()
         icp = com[:2] + vcom[:2] / math.sqrt(g / com[2])
         if contacts.touchdown:
-            corners = np.vstack([_sole_corners(data, s, half) for s in sites])
-            touchdowns.append({"t": state.t, "icp": icp, "depth": _depth_in_sz(corners, icp)})
+            corners = np.vstack([sole_corners(data, s, half) for s in sites])
+            touchdowns.append({"t": state.t, "icp": icp, "depth": depth_in_hull(corners, icp, 0.7)})
         loads.append(state.contacts.normal_force.copy())
         if state.fallen:
             fallen = True

@@ -23,7 +23,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
-from scipy.spatial import ConvexHull
+from support_geometry import depth_in_hull, sole_corners
 
 from wbc.campaign.spec import build_spec
 from wbc.config.campaign import load_campaign
@@ -32,27 +32,6 @@ from wbc.sim.runner import prepare_run
 ROOT = Path(__file__).resolve().parents[2]
 DEFAULT = ROOT / "tasks" / "campaigns" / "default.yaml"
 DIRECTION, IMPULSE = 6, 37.980615  # 135° [-], [N s]: stood with 2 steps in the campaign
-
-
-def _sole_corners(data: mujoco.MjData, site: int, half: tuple[float, float]) -> np.ndarray:
-    R = data.site_xmat[site].reshape(3, 3)
-    local = np.array([[1, 1, 0], [-1, 1, 0], [-1, -1, 0], [1, -1, 0]]) * [half[0], half[1], 0]
-    return (data.site_xpos[site] + local @ R.T)[:, :2]
-
-
-def _depth(points: np.ndarray, p: np.ndarray, ratio: float = 1.0) -> float:
-    """Distance [m] of p inside the hull of ``points`` scaled by ``ratio`` about the hull's area
-    centroid (the smallest distance to an edge line; negative outside)."""
-    v = points[ConvexHull(points).vertices]
-    total, moment = 0.0, np.zeros(2)
-    for i in range(1, len(v) - 1):
-        u, w = v[i] - v[0], v[i + 1] - v[0]
-        area = 0.5 * abs(u[0] * w[1] - u[1] * w[0])
-        total += area
-        moment += area * (v[0] + v[i] + v[i + 1]) / 3
-    c = moment / total
-    hull = ConvexHull(c + ratio * (points - c))
-    return float(-np.max(hull.equations[:, :2] @ p + hull.equations[:, 2]))
 
 
 @pytest.fixture(scope="module")
@@ -82,12 +61,12 @@ def run() -> dict[str, object]:
                 unloaded[foot] += 1
             elif force > 0.1 * weight:
                 if unloaded[foot] >= swing_ticks:
-                    corners = np.vstack([_sole_corners(data, s, half) for s in sites])
+                    corners = np.vstack([sole_corners(data, s, half) for s in sites])
                     touchdowns.append(
                         {
                             "t": state.t,
-                            "in_sp": _depth(corners, icp),
-                            "in_sz": _depth(corners, icp, 0.7),
+                            "in_sp": depth_in_hull(corners, icp),
+                            "in_sz": depth_in_hull(corners, icp, 0.7),
                         }
                     )
                 unloaded[foot] = 0

@@ -46,7 +46,6 @@ __all__ = [
     "capture_depth",
     "clip_step",
     "place_step",
-    "place_steps",
     "placements",
     "plan_step",
     "sole_half_size",
@@ -205,7 +204,7 @@ def place_step(
     if support_corners_xy is None:
         ideal = 2.0 * np.asarray(predicted_xy, float) - np.asarray(support_xy, float)
         return clip_step(ideal, support_xy, support_yaw, swing, limits)
-    return place_steps(
+    return placements(
         np.asarray(predicted_xy, float)[None, :],
         support_xy,
         support_yaw,
@@ -214,32 +213,7 @@ def place_step(
         support_corners_xy,
         depth_goal=depth_goal,
         tolerance=tolerance,
-    )[0]
-
-
-def place_steps(
-    predicted_xy: np.ndarray,
-    support_xy: np.ndarray,
-    support_yaw: float,
-    swing: int,
-    limits: StepLimits,
-    support_corners_xy: np.ndarray,
-    *,
-    depth_goal: float = 0.5,
-    tolerance: float = 0.05,
-) -> np.ndarray:
-    """:func:`place_step` with its support sole's corners for m predicted ICPs at once (m, 2)
-    [m] (the step adaptation's touchdown times): the swing sole's centres (m, 2) [m]."""
-    return placements(
-        predicted_xy,
-        support_xy,
-        support_yaw,
-        swing,
-        limits,
-        support_corners_xy,
-        depth_goal=depth_goal,
-        tolerance=tolerance,
-    )[0]
+    )[0][0]
 
 
 def placements(
@@ -253,8 +227,10 @@ def placements(
     depth_goal: float = 0.5,
     tolerance: float = 0.05,
 ) -> tuple[np.ndarray, np.ndarray, float]:
-    """:func:`place_steps`' steps (m, 2) [m], with the :func:`capture_depth` of each predicted
-    ICP in the polygon its step makes (m,) [-] and the support sole's smaller half size [m]."""
+    """:func:`place_step` with its support sole's corners for m predicted ICPs at once (m, 2)
+    [m] (the step adaptation's touchdown times): the swing sole's centres (m, 2) [m], the
+    :func:`capture_depth` of each predicted ICP in the polygon its step makes (m,) [-] and the
+    support sole's smaller half size [m]."""
     support = np.asarray(support_xy, float)
     hx, hy = sole_half_size(support_corners_xy, support, support_yaw)
     c, s = math.cos(support_yaw), math.sin(support_yaw)
@@ -279,7 +255,7 @@ def placements(
     return support + offsets[rows, index] @ to_local, depth[rows, index], min(hx, hy)
 
 
-#: the candidates of :func:`place_steps`, from the clipped ideal (0) to the clipped ICP (1)
+#: the candidates of :func:`placements`, from the clipped ideal (0) to the clipped ICP (1)
 _PATH = np.linspace(0.0, 1.0, 21)
 
 

@@ -62,6 +62,34 @@ def test_no_observer_campaign_replaces_only_the_layer_keys_it_spells_out() -> No
         assert base["t_s"] == 0.35  # the preset's value, not BalanceParams' default (1 s)
 
 
+def test_stepping_campaign_compares_the_wbc_qp_preset_with_the_papers_step() -> None:
+    """tasks/campaigns/stepping.yaml: exo12's wbc_qp preset as it is (the ICP adaptation and
+    the capture placement) and with ``stepping: {adaptation: none, placement: clip}``, which
+    replaces those two keys only: every other stepping key and the whole layer stay the
+    preset's."""
+    campaign = load_campaign(ROOT / "tasks" / "campaigns" / "stepping.yaml")
+    assert [e.label for e in campaign.strategies] == [
+        "wbc_qp/daqp",
+        "wbc_qp/daqp+stepping.adaptation=none+stepping.placement=clip",
+    ]
+    condition = campaign.conditions()[0]
+    preset, paper = (
+        build_spec(campaign, entry, condition, 3, 30.0).scenario["controller"]
+        for entry in campaign.strategies
+    )
+    assert (preset["stepping"]["adaptation"], preset["stepping"]["placement"]) == (
+        "icp",
+        "capture",
+    )
+    assert (paper["stepping"]["adaptation"], paper["stepping"]["placement"]) == ("none", "clip")
+    assert paper["stepping"]["swing_duration"] == 0.3  # the preset's, not the default 0.35
+    changed = {"adaptation", "placement"}
+    assert {k: v for k, v in paper["stepping"].items() if k not in changed} == {
+        k: v for k, v in preset["stepping"].items() if k not in changed
+    }
+    assert paper["icp"] == preset["icp"]
+
+
 def test_icp_override_replaces_nested_keys_one_by_one() -> None:
     """``icp: {step_limits: {max_forward: 0.5}}`` replaces that one box limit; the preset's
     other limits (its own max_backward) and layer keys stay."""
@@ -127,6 +155,11 @@ def test_icp_override_replaces_nested_keys_one_by_one() -> None:
             "strategies:\n  - {strategy: wbc_qp, icp: {disturbance: on}}\n",
             ":2: strategies[0].icp.disturbance:",
             "allowed: none, observed",
+        ),
+        (
+            "strategies:\n  - {strategy: wbc_qp, stepping: {placement: deepest}}\n",
+            ":2: strategies[0].stepping.placement:",
+            "allowed: clip, capture",
         ),
         (
             "strategies:\n  - {strategy: wbc_qp}\nsearch: bisect\n",

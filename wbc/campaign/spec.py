@@ -168,6 +168,8 @@ def build_spec(
         update["solver"] = entry.solver
     if entry.icp is not None:
         update["icp"] = entry.apply_icp(controller.icp)
+    if entry.stepping is not None:
+        update["stepping"] = entry.apply_stepping(controller.stepping)
     if campaign.outcome.max_iter is not None:
         update["failure"] = controller.failure.model_copy(
             update={"max_iter": campaign.outcome.max_iter}

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Annotated, Any, ClassVar, Literal
+from typing import Annotated, Any, ClassVar, Literal, TypeVar
 
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
@@ -47,6 +47,7 @@ from wbc.config.fields import (
     number,
 )
 from wbc.config.file_record import FileRecord
+from wbc.config.stepping import SteppingParams
 from wbc.config.strategies import resolve_solver_name
 from wbc.config.validation import load_file
 
@@ -65,6 +66,8 @@ __all__ = [
     "load_campaign",
 ]
 
+RecordT = TypeVar("RecordT", bound=Record)
+
 STRATEGIES = ("alpha_split", "wrench_qp", "wbc_qp")
 """Distribution strategies a campaign compares (those with a balance layer)."""
 
@@ -82,24 +85,32 @@ class StrategyEntry(Record):
         icp: ICP-layer parameters that replace the preset's (``controller.icp``); only the
             keys written here are replaced, e.g. ``icp: {disturbance: observed}``. None: the
             preset's layer as it is.
+        stepping: stepping parameters that replace the preset's (``controller.stepping``),
+            the same way, e.g. ``stepping: {adaptation: icp, placement: capture}``.
     """
 
     strategy: Literal["alpha_split", "wrench_qp", "wbc_qp"]
     solver: Name | None = None
     preset: Name | None = None
     icp: BalanceParams | None = None
+    stepping: SteppingParams | None = None
 
     def icp_updates(self) -> dict[str, Any]:
         """The layer parameters this entry replaces: the keys its ``icp`` spells out, nested
         records (``step_limits``) key by key, as plain data."""
-        return {} if self.icp is None else self.icp.model_dump(mode="json", exclude_unset=True)
+        return _spelled_out(self.icp)
+
+    def stepping_updates(self) -> dict[str, Any]:
+        """The stepping parameters this entry replaces, as plain data."""
+        return _spelled_out(self.stepping)
 
     def apply_icp(self, icp: BalanceParams) -> BalanceParams:
         """``icp`` (a preset's layer) with this entry's keys replaced, validated again."""
-        updates = self.icp_updates()
-        if not updates:
-            return icp
-        return BalanceParams.model_validate(_merged(icp.model_dump(mode="json"), updates))
+        return _replaced(icp, self.icp_updates())
+
+    def apply_stepping(self, stepping: SteppingParams) -> SteppingParams:
+        """``stepping`` (a preset's) with this entry's keys replaced, validated again."""
+        return _replaced(stepping, self.stepping_updates())
 
     @field_validator("solver")
     @classmethod
@@ -129,7 +140,21 @@ class StrategyEntry(Record):
         label = self.strategy if self.solver is None else f"{self.strategy}/{self.solver}"
         for key, value in _flat(self.icp_updates()):
             label += f"+{key}={value}"
+        for key, value in _flat(self.stepping_updates()):
+            label += f"+stepping.{key}={value}"
         return label
+
+
+def _spelled_out(record: Record | None) -> dict[str, Any]:
+    """The keys a YAML mapping spelled out for ``record``, nested records key by key."""
+    return {} if record is None else record.model_dump(mode="json", exclude_unset=True)
+
+
+def _replaced(record: RecordT, updates: dict[str, Any]) -> RecordT:
+    """``record`` with ``updates`` written over it (nested keys one by one), validated again."""
+    if not updates:
+        return record
+    return type(record).model_validate(_merged(record.model_dump(mode="json"), updates))
 
 
 def _merged(base: dict[str, Any], updates: dict[str, Any]) -> dict[str, Any]:

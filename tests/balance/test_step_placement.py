@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 from scipy.spatial import ConvexHull, Delaunay
 
-from wbc.balance.step_planner import capture_depth, clip_step, place_step, step_depth
+from wbc.balance.step_planner import capture_depth, clip_step, place_step
 from wbc.config.balance import StepLimits
 
 HALF = (0.12, 0.055)  # exo12's sole [m]
@@ -34,6 +34,16 @@ def corners(centre: np.ndarray, yaw: float) -> np.ndarray:
     hx, hy = HALF
     local = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
     return np.asarray(centre, float) + local @ rot(yaw).T
+
+
+def brute_depth(point: np.ndarray, support: np.ndarray, yaw: float, step: np.ndarray) -> float:
+    """The depth of ``point`` in the polygon a step to ``step`` makes (world), by brute force:
+    1 minus the smallest sole gauge of (q - s d) over 20001 values of s, in the support sole's
+    frame (independent of ``capture_depth``'s exact roots)."""
+    to_local = rot(yaw).T
+    q, d = to_local @ (point - support), to_local @ (step - support)
+    s = np.linspace(0.0, 1.0, 20001)[:, None]
+    return float(1.0 - np.max(np.abs(q - s * d) / np.array(HALF), axis=1).min())
 
 
 def inside_hull(point: np.ndarray, pts: np.ndarray) -> bool:
@@ -103,9 +113,8 @@ def test_a_diagonal_step_clipped_sideways_lands_where_it_captures(yaw: float) ->
     assert not inside_hull(predicted, np.vstack([sole, sole + offset_clipped]))
     assert inside_hull(predicted, np.vstack([sole, sole + offset_placed]))
     np.testing.assert_allclose(clip_step(placed, support, yaw, 1, LIMITS), placed, atol=1e-12)
-    depth, half = step_depth(predicted, support, yaw, placed, sole)
-    assert depth >= 0.5 - 0.05 and half == pytest.approx(HALF[1])  # the goal, within tolerance
-    assert step_depth(predicted, support, yaw, clipped, sole)[0] < 0.0
+    assert brute_depth(predicted, support, yaw, placed) >= 0.5 - 0.05  # the goal, ± tolerance
+    assert brute_depth(predicted, support, yaw, clipped) < 0.0
 
 
 def test_beyond_reach_the_step_goes_as_far_toward_the_icp_as_the_box_allows() -> None:
@@ -122,12 +131,12 @@ def test_beyond_reach_the_step_goes_as_far_toward_the_icp_as_the_box_allows() ->
     grid = np.column_stack([forward.ravel(), lateral.ravel()])
     best = capture_depth(predicted - support, grid, HALF).max()
     assert best < 0.0
-    assert step_depth(predicted, support, yaw, placed, sole)[0] >= best - 0.05
+    assert brute_depth(predicted, support, yaw, placed) >= best - 0.05
 
 
 def test_adaptation_places_every_touchdown_time_as_one_step_would() -> None:
     """``adapt_step`` with the support sole's corners places the 17 touchdown times at once;
-    the same search one time at a time (:func:`place_step`, :func:`step_depth`, the scan that
+    the same search one time at a time (:func:`place_step`, the brute-force depth, the scan that
     keeps the planned time unless an earlier one is better by 1 mm) picks the same step, and
     the polygon it makes contains eq. (7)'s ICP at that time (scipy hull)."""
     from wbc.balance.lip import icp_extrapolate
@@ -145,8 +154,7 @@ def test_adaptation_places_every_touchdown_time_as_one_step_would() -> None:
         for t_k in times:
             predicted = icp_extrapolate(icp, cop, w0, t_k - t)
             step = place_step(predicted, support, yaw, 1, LIMITS, sole)
-            depth, half = step_depth(predicted, support, yaw, step, sole)
-            errors.append(max(0.0, 1.0 - depth) * half)
+            errors.append(max(0.0, 1.0 - brute_depth(predicted, support, yaw, step)) * HALF[1])
             steps.append(step)
         best = 0
         if errors[0] > 1e-3:
@@ -155,8 +163,8 @@ def test_adaptation_places_every_touchdown_time_as_one_step_would() -> None:
                     best = k
         np.testing.assert_allclose(update.location, steps[best], atol=1e-12)
         assert update.t_touchdown == pytest.approx(times[best])
-        assert update.error == pytest.approx(errors[best], abs=1e-12)
+        assert update.error == pytest.approx(errors[best], abs=5e-5)  # the brute force's grid
         predicted = icp_extrapolate(icp, cop, w0, update.t_touchdown - t)
         np.testing.assert_allclose(update.icp_touchdown, predicted, atol=1e-12)
         landed = sole + (update.location - support)
-        assert inside_hull(predicted, np.vstack([sole, landed])) == (update.error < half)
+        assert inside_hull(predicted, np.vstack([sole, landed])) == (update.error < HALF[1])

@@ -34,7 +34,7 @@ Order within a tick, and why:
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -164,7 +164,10 @@ class BalanceLayer:
     """
 
     def __init__(
-        self, mass: float, params: BalanceParams | None = None, step_placement: str = "clip"
+        self,
+        mass: float,
+        params: BalanceParams | None = None,
+        step_placement: Literal["clip", "capture"] = "clip",
     ) -> None:
         self.mass = mass
         self.params = params or BalanceParams()

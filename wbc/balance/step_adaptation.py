@@ -97,18 +97,18 @@ def adapt_step(
     """
     t_nominal = max(t_touchdown, t)
     t_first = min(max(t_earliest, t), t_nominal)
+    earlier = (
+        []
+        if t_first >= t_nominal
+        else [t_first + (t_nominal - t_first) * k / grid for k in range(grid)]
+    )
     if support_corners_xy is not None:
         return _adapt_capture(
             t,
             icp_xy,
             cop_xy,
             w0,
-            [t_nominal]
-            + (
-                []
-                if t_first >= t_nominal
-                else [t_first + (t_nominal - t_first) * k / grid for k in range(grid)]
-            ),
+            [t_nominal, *earlier],
             support_xy,
             support_yaw,
             swing,
@@ -124,14 +124,20 @@ def adapt_step(
         error = math.hypot(*(predicted - centre))
         return StepUpdate(location, t_td, predicted, centre, error)
 
-    best = candidate(t_nominal)
-    if best.error <= min_gain or t_first >= t_nominal:
-        return best
-    for k in range(grid):
-        t_td = t_first + (t_nominal - t_first) * k / grid
-        option = candidate(t_td)
-        if option.error < best.error - min_gain:
-            best = option
+    options = [candidate(t_nominal)]
+    if options[0].error > min_gain:
+        options += [candidate(t_td) for t_td in earlier]
+    return options[_best([o.error for o in options], min_gain)]
+
+
+def _best(errors: list[float], min_gain: float) -> int:
+    """Index of the touchdown time taken: the planned one (index 0) unless a later entry (an
+    earlier time) has an error smaller by more than ``min_gain`` than the best so far [m]."""
+    best = 0
+    if errors[0] > min_gain:
+        for k in range(1, len(errors)):
+            if errors[k] < errors[best] - min_gain:
+                best = k
     return best
 
 
@@ -150,8 +156,7 @@ def _adapt_capture(
 ) -> StepUpdate:
     """:func:`adapt_step` with ``placement: capture``: the touchdown times ``times`` [s]
     (the planned one first) all placed at once by :func:`~wbc.balance.step_planner.placements`,
-    the error :math:`(1 - D)\\,h`; the planned time is kept unless an earlier one is better by
-    more than ``min_gain`` (the same scan as with the clip)."""
+    the error :math:`(1 - D)\\,h`, the same scan as with the clip (:func:`_best`)."""
     cop = np.asarray(cop_xy, float)
     grow = np.exp(w0 * (np.asarray(times) - t))[:, None]
     predicted = (np.asarray(icp_xy, float) - cop) * grow + cop  # eq. (7) at each time
@@ -159,11 +164,7 @@ def _adapt_capture(
         predicted, support_xy, support_yaw, swing, limits, support_corners_xy
     )
     errors = (np.maximum(0.0, 1.0 - depths) * half).tolist()
-    best = 0
-    if errors[0] > min_gain:
-        for k in range(1, len(times)):
-            if errors[k] < errors[best] - min_gain:
-                best = k
+    best = _best(errors, min_gain)
     location = locations[best]
     centre = 0.5 * (np.asarray(support_xy, float) + location)
     return StepUpdate(location, times[best], predicted[best], centre, errors[best])

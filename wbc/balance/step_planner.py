@@ -49,7 +49,6 @@ __all__ = [
     "placements",
     "plan_step",
     "sole_half_size",
-    "step_depth",
 ]
 
 
@@ -157,24 +156,6 @@ def sole_half_size(
         float(np.max(np.abs(c * d[:, 0] + s * d[:, 1]))),
         float(np.max(np.abs(-s * d[:, 0] + c * d[:, 1]))),
     )
-
-
-def step_depth(
-    point_xy: np.ndarray,
-    support_xy: np.ndarray,
-    support_yaw: float,
-    location_xy: np.ndarray,
-    support_corners_xy: np.ndarray,
-) -> tuple[float, float]:
-    """:func:`capture_depth` of ``point_xy`` in the polygon a step to ``location_xy`` makes
-    (world, [m]) [-], and the support sole's smaller half size [m]."""
-    support = np.asarray(support_xy, float)
-    half = sole_half_size(support_corners_xy, support, support_yaw)
-    c, s = math.cos(support_yaw), math.sin(support_yaw)
-    to_local = np.array([[c, s], [-s, c]])
-    offset = (np.asarray(location_xy, float) - support) @ to_local.T
-    q = (np.asarray(point_xy, float) - support) @ to_local.T
-    return float(capture_depth(q, offset[None, :], half)[0]), min(half)
 
 
 def place_step(

@@ -90,6 +90,25 @@ def test_stepping_campaign_compares_the_wbc_qp_preset_with_the_papers_step() -> 
     assert paper["icp"] == preset["icp"]
 
 
+def test_entries_that_differ_by_preset_file_have_distinct_labels(tmp_path: Path) -> None:
+    """Two entries of one strategy and solver, each from its own preset file, are two
+    controllers: the label names the file, and each entry runs its own preset."""
+    text = (ROOT / "tasks" / "exo12_wbc_qp.yaml").read_text()
+    for name in ("exo12_wbc_qp.yaml", "tuned.yaml"):
+        (tmp_path / name).write_text(text)
+    path = _write(
+        tmp_path,
+        "name: presets\nrobot: exo12\nstrategies:\n  - {strategy: wbc_qp, solver: daqp}\n"
+        "  - {strategy: wbc_qp, solver: daqp, preset: tuned.yaml}\n",
+    )
+    campaign = load_campaign(path)
+    assert [e.label for e in campaign.strategies] == ["wbc_qp/daqp", "wbc_qp/daqp@tuned.yaml"]
+    assert [campaign.preset_path(e).name for e in campaign.strategies] == [
+        "exo12_wbc_qp.yaml",
+        "tuned.yaml",
+    ]
+
+
 def test_icp_override_replaces_nested_keys_one_by_one() -> None:
     """``icp: {step_limits: {max_forward: 0.5}}`` replaces that one box limit; the preset's
     other limits (its own max_backward) and layer keys stay."""

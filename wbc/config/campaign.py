@@ -135,9 +135,12 @@ class StrategyEntry(Record):
 
     @property
     def label(self) -> str:
-        """``wbc_qp`` or ``wbc_qp/daqp`` (with its solver when one is given), followed by the
-        replaced layer parameters (``wbc_qp/daqp+disturbance=observed``)."""
+        """``wbc_qp`` or ``wbc_qp/daqp`` (with its solver when one is given), then the preset
+        file when one is named (``wbc_qp/daqp@tuned.yaml``), then the replaced layer parameters
+        (``wbc_qp/daqp+disturbance=observed``)."""
         label = self.strategy if self.solver is None else f"{self.strategy}/{self.solver}"
+        if self.preset is not None:
+            label += f"@{self.preset}"
         for key, value in _flat(self.icp_updates()):
             label += f"+{key}={value}"
         for key, value in _flat(self.stepping_updates()):

@@ -13,15 +13,14 @@
 # Axes: the paper uses x right, y forward; wbc uses x forward, y left:
 #   paper [0, 100, 0] N -> world [100, 0, 0];  paper [100, 100, 0] N -> world [100, -100, 0];
 #   paper [0, 350, 0] N -> world [350, 0, 0]   (durations 0.15 s, 0.15 s, 0.075 s).
-# SCALED by 0.20. The mass-equivalent of exo12's 0.8 (tasks/paper_scenarios.yaml) is 0.47
-# (x 48.7 / 83, the same COM velocity change). Without the ICP disturbance observer
-# (icp.disturbance), push 2 or 3 at 0.47 made every strategy step, and the robot fell after a
-# chain of steps. With it, as set here, all three strategies stand at 0.47 (alpha_split and
-# wrench_qp with no step, wbc_qp with one after push 3). But wbc_qp's trailing foot, left with
-# 23 of 476 N after that step, slides: the friction ratio is within μ on 97.3 % of the
-# double-support ticks, against the 99.9 % tests/control/test_strategies_mujoco.py asks. So
-# these presets stay at 0.20, where all three strategies correct push 3 inside the support
-# polygon. Stepping still uses exo12's step box and timing.
+# Scale: exo12's pushes (tasks/paper_scenarios.yaml, the paper's x 0.8) times the mass ratio
+# 48.7 / 83 kg, for the same change of the COM's velocity: the paper's x 0.47. With the ICP
+# disturbance observer (icp.disturbance) every strategy stands through them; without it every
+# strategy stepped after push 2 or 3 and fell after a chain of steps.
+# Stepping: exo12's step box, step time and swing carried to talos_legs's legs by dynamic
+# similarity (wbc/model/leg_geometry.py: lengths x the leg length, 0.705 / 0.840 m, times x the
+# square root of the standing COM height, 0.619 / 0.835 m), as printed by
+#   python3 -m wbc models talos_legs --stepping-from tasks/exo12_wbc_qp.yaml
 name: talos_legs_wrench_qp
 robot: talos_legs
 duration: 8.0                 # [s] after settling
@@ -55,21 +54,24 @@ controller:
   icp:
     k_icp: 100.0              # paper [1/s]
     sz_ratio: 0.7             # paper: stability zone = 70 % of the support polygon
-    t_s: 0.35                 # machine step time [s] (paper: 1 s, its operator's)
+    t_s: 0.301                # machine step time [s] (paper: 1 s; exo12 0.35 s, by similarity)
+    step_limits: {max_forward: 0.378, max_backward: 0.21, min_width: 0.172, max_width: 0.336}  # [m]
     disturbance: observed     # the COP answers a push at once (README: the disturbance observer)
   stepping:
-    swing_duration: 0.3       # [s]
+    swing_duration: 0.258     # [s] (exo12: 0.3 s, by similarity)
+    shift_time: 0.103         # [s] (exo12: the default 0.12 s)
+    swing_height: 0.042       # [m] (exo12: the default 0.05 m)
 pushes:
   - body: base_link
-    force: [20.0, 0.0, 0.0]      # paper 100 N forward x 0.20 [N]
+    force: [47.0, 0.0, 0.0]      # paper 100 N forward x 0.47 [N]
     start: 1.0
     duration: 0.15
   - body: base_link
-    force: [20.0, -20.0, 0.0]    # paper 100 N right + 100 N forward x 0.20 [N]
+    force: [47.0, -47.0, 0.0]    # paper 100 N right + 100 N forward x 0.47 [N]
     start: 3.0
     duration: 0.15
   - body: base_link
-    force: [70.0, 0.0, 0.0]      # paper 350 N forward x 0.20 [N]
+    force: [164.5, 0.0, 0.0]     # paper 350 N forward x 0.47 [N]
     start: 5.0
     duration: 0.075
 fall:

@@ -18,7 +18,10 @@ from typing import TYPE_CHECKING, Any
 from wbc.exceptions import ConfigError, ModelError, WbcError
 
 if TYPE_CHECKING:
+    from wbc.config.balance import BalanceParams
     from wbc.config.scenario import Scenario
+    from wbc.config.stepping import SteppingParams
+    from wbc.model.leg_geometry import LegGeometry
     from wbc.sim.outputs import OutputFolder
 
 __all__ = ["main"]
@@ -29,25 +32,33 @@ EXIT_INTERRUPTED = 130  # 128 + SIGINT, the shell's convention
 
 
 def _cmd_models(args: argparse.Namespace) -> int:
+    from wbc.model.leg_geometry import leg_geometry
     from wbc.model.registry import get_description, robot_names
     from wbc.model.robot import load_robot
 
     names = args.names or list(robot_names())
     for name in names:
         get_description(name)  # unknown names fail before any loading
+    reference = _stepping_reference(args.stepping_from) if args.stepping_from else None
     robots = [load_robot(name) for name in names]  # and broken files before any output
+    if reference is not None:
+        for robot in robots:
+            _print_similar_stepping(*reference, leg_geometry(robot))
+        return 0
     header = (
         f"{'robot':<12} {'mass kg':>8} {'nq':>3} {'nv':>3} {'sole LxW m':>12} "
-        f"{'torque limits N m':>18}"
+        f"{'torque limits N m':>18} {'leg m':>6} {'COM z m':>8}"
     )
     print(header)
     for robot in robots:
         name = robot.name
         half = robot.sole_half_size()
         limits = robot.torque_limits()
+        legs = leg_geometry(robot)
         print(
             f"{name:<12} {robot.mass:8.2f} {robot.pin_model.nq:3d} {robot.pin_model.nv:3d} "
-            f"{2 * half[0]:5.3f}x{2 * half[1]:5.3f}  {limits.min():7.1f} .. {limits.max():6.1f}"
+            f"{2 * half[0]:5.3f}x{2 * half[1]:5.3f}  {limits.min():7.1f} .. {limits.max():6.1f} "
+            f"{legs.leg_length:6.3f} {legs.com_height:8.3f}"
         )
         print(f"{'':<12} {robot.description.summary}")
         joints = ", ".join(
@@ -55,6 +66,53 @@ def _cmd_models(args: argparse.Namespace) -> int:
         )
         print(f"{'':<12} actuators {joints}")
     return 0
+
+
+def _stepping_reference(path: str) -> tuple[str, BalanceParams, SteppingParams, LegGeometry]:
+    """The preset ``path``'s stepping parameters and its robot's leg geometry."""
+    from wbc.config.balance import BalanceParams
+    from wbc.config.stepping import SteppingParams
+    from wbc.model.leg_geometry import leg_geometry
+    from wbc.model.robot import load_robot
+
+    scenario = _load(path)
+    icp = getattr(scenario.controller, "icp", None)
+    if not isinstance(icp, BalanceParams):
+        raise scenario.source.error(
+            ("controller", "type"),
+            "--stepping-from needs a balance controller (its icp and stepping keys)",
+            allowed=["balance"],
+        )
+    stepping = getattr(scenario.controller, "stepping", None) or SteppingParams()
+    return path, icp, stepping, leg_geometry(load_robot(scenario.robot))
+
+
+def _print_similar_stepping(
+    path: str,
+    icp: BalanceParams,
+    stepping: SteppingParams,
+    reference: LegGeometry,
+    target: LegGeometry,
+) -> None:
+    """The YAML keys of :func:`wbc.model.leg_geometry.similar_stepping` for ``target``."""
+    from wbc.model.leg_geometry import similar_stepping
+
+    new_icp, new_stepping = similar_stepping(icp, stepping, reference, target)
+    box = new_icp.step_limits
+    print(
+        f"# {target.name}: stepping carried from {reference.name} ({path}) by dynamic "
+        f"similarity\n# (wbc/model/leg_geometry.py): leg length {target.leg_length:.3f} / "
+        f"{reference.leg_length:.3f} m, standing COM height {target.com_height:.3f} / "
+        f"{reference.com_height:.3f} m\n"
+        "controller:\n  icp:\n"
+        f"    t_s: {new_icp.t_s:g}\n"
+        f"    step_limits: {{max_forward: {box.max_forward:g}, max_backward: "
+        f"{box.max_backward:g}, min_width: {box.min_width:g}, max_width: {box.max_width:g}}}\n"
+        "  stepping:\n"
+        f"    swing_duration: {new_stepping.swing_duration:g}\n"
+        f"    shift_time: {new_stepping.shift_time:g}\n"
+        f"    swing_height: {new_stepping.swing_height:g}"
+    )
 
 
 def _load(path: str) -> Scenario:
@@ -277,6 +335,12 @@ def _parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     models = sub.add_parser("models", help="list robots: mass, nv, sole size, actuator limits")
     models.add_argument("names", nargs="*", metavar="ROBOT", help="robots to show (default: all)")
+    models.add_argument(
+        "--stepping-from",
+        metavar="PRESET.yaml",
+        help="print the stepping keys of PRESET.yaml carried to each ROBOT by leg length and "
+        "COM height (wbc/model/leg_geometry.py)",
+    )
     models.set_defaults(func=_cmd_models)
     validate = sub.add_parser("validate", help="check scenario files against their schema")
     validate.add_argument("files", nargs="+", metavar="FILE.yaml")

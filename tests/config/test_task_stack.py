@@ -31,6 +31,7 @@ from wbc.config.tasks import ComTaskParams, PostureTaskParams, WbcQpTasks, Wrenc
 from wbc.config.validation import validate
 from wbc.config.yaml_source import ConfigSource, load_yaml
 from wbc.exceptions import ConfigError
+from wbc.model.robot import load_robot
 
 ROOT = Path(__file__).resolve().parents[2]
 PRESETS = [
@@ -279,7 +280,10 @@ def test_presets_exist_and_validate(name: str, capsys: pytest.CaptureFixture[str
 def test_qp_presets_spell_out_every_knob_at_its_default(robot: str) -> None:
     data, _ = load_yaml(ROOT / "tasks" / f"{robot}_wbc_qp.yaml")
     controller = data["controller"]
-    assert controller["tasks"] == WBC_QP_TASKS
+    # every task at its default but talos_legs's COP weight: its residual f_z (p - p_d) scales
+    # with the weight m g, and 30 stood more than 1 in all 16 directions (the preset says)
+    cop = {**WBC_QP_TASKS["cop"], "weight": 30.0} if robot == "talos_legs" else None
+    assert controller["tasks"] == (WBC_QP_TASKS if cop is None else {**WBC_QP_TASKS, "cop": cop})
     assert controller["constraints"] == WBC_QP_CONSTRAINTS
     assert (controller["solver"], controller["priority"]) == ("daqp", "weighted")
     data, _ = load_yaml(ROOT / "tasks" / f"{robot}_wrench_qp.yaml")
@@ -313,16 +317,19 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
             assert (stepping.adaptation, stepping.placement) == expected, (robot, stepping)
 
 
-def test_talos_presets_push_at_a_fifth_of_the_papers_forces() -> None:
-    """The three talos_legs presets: the paper's pushes x 0.20, the exo12 presets' timing."""
+def test_talos_presets_push_at_exo12s_pushes_times_the_mass_ratio() -> None:
+    """The three talos_legs presets: exo12's pushes (the paper's x 0.8) times the mass ratio of
+    the two models, the paper's x 0.47, at exo12's times."""
     exo = load_scenario(ROOT / "tasks" / "exo12_alpha_split.yaml")
+    ratio = load_robot("talos_legs").mass / load_robot("exo12").mass
+    assert 0.8 * ratio == pytest.approx(0.47, abs=0.005)  # 0.469
     for strategy in ("alpha_split", "wrench_qp", "wbc_qp"):
         talos = load_scenario(ROOT / "tasks" / f"talos_legs_{strategy}.yaml")
         assert talos.stance.layout == "staggered"
         assert (talos.stance.width, talos.stance.stagger) == (0.2, 0.08)
         for push_exo, push_talos in zip(exo.pushes, talos.pushes, strict=True):
             for f_exo, f_talos in zip(push_exo.force, push_talos.force, strict=True):
-                assert f_talos == pytest.approx(f_exo / 0.8 * 0.20, abs=1e-9)
+                assert f_talos == pytest.approx(f_exo / 0.8 * 0.47, abs=1e-9)
             assert (push_talos.start, push_talos.duration) == (push_exo.start, push_exo.duration)
 
 

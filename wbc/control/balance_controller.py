@@ -19,7 +19,6 @@ from collections.abc import Mapping
 from dataclasses import replace
 
 import numpy as np
-import pinocchio as pin
 
 from wbc.balance.cases import BalanceCase
 from wbc.balance.contact_plan import ContactPlan, Phase
@@ -31,6 +30,7 @@ from wbc.config.stepping import SteppingParams
 from wbc.control.failure_policy import FailurePolicy, Outcome
 from wbc.control.stepping import SteppingLogic
 from wbc.distribution.strategy import Strategy, StrategyResult
+from wbc.model.leg_geometry import hip_and_ankle_joints, straight_leg_length
 from wbc.model.measurement import Measurement
 from wbc.model.robot_model import RobotModel
 
@@ -77,13 +77,16 @@ class BalanceController:
         self._local_corners = sole_corners_local(self.half_size)
         # Per leg: the hip joint (first of the chain) and the ankle joint (last but one: the two
         # ankle axes meet at one point on both robots), and the straight leg's hip–ankle length.
-        self._leg_joints = [self._hip_and_ankle(foot) for foot in range(len(model.leg_v))]
+        self._leg_joints = [
+            hip_and_ankle_joints(model.model, model.sole_frame_ids[foot])
+            for foot in range(len(model.leg_v))
+        ]
         # The same joints' centres, every hip then every ankle: views of Pinocchio's placements
         # (data.oMi[j] and its translation are references into the data, updated in place).
         oMi = model.data.oMi
         self._hip_translations = [oMi[h].translation for h, _ in self._leg_joints]
         self._ankle_translations = [oMi[a].translation for _, a in self._leg_joints]
-        self.leg_length = self._straight_leg_length()
+        self.leg_length = straight_leg_length(model.model, *self._leg_joints[0])
         self._stance: tuple[bool, bool] = (True, True)
         self.last_balance: BalanceOutput | None = None
         self.last_contacts: ContactPlan | None = None
@@ -101,20 +104,6 @@ class BalanceController:
         self.stepping.reset()
         self.policy.reset()
         self._stance = (True, True)
-
-    def _hip_and_ankle(self, foot: int) -> tuple[int, int]:
-        pin_model = self.model.model
-        fid = self.model.sole_frame_ids[foot]
-        chain = [j for j in pin_model.supports[pin_model.frames[fid].parentJoint] if j > 1]
-        return chain[0], chain[-2]
-
-    def _straight_leg_length(self) -> float:
-        """Hip–ankle distance [m] in the neutral (straight-leg) configuration."""
-        pin_model = self.model.model
-        data = pin_model.createData()
-        pin.forwardKinematics(pin_model, data, pin.neutral(pin_model))
-        hip, ankle = self._leg_joints[0]
-        return float(np.linalg.norm(data.oMi[hip].translation - data.oMi[ankle].translation))
 
     def feet_state(self) -> FeetState:
         """Feet and leg joints from the model's kinematics, with the current stance flags."""

@@ -254,3 +254,19 @@ def test_com_push_campaign_is_the_default_pushed_at_the_com_height() -> None:
     body = mujoco.mj_name2id(plant.model, mujoco.mjtObj.mjOBJ_BODY, campaign.push.body)
     point_world = plant.data.xpos[body] + plant.data.xmat[body].reshape(3, 3) @ campaign.push.point
     assert abs(point_world[2] - prepared.model.com[2]) < 0.01
+
+
+@pytest.mark.parametrize(
+    "path", sorted((ROOT / "tasks" / "campaigns").glob("*.yaml")), ids=lambda p: p.name
+)
+def test_shipped_campaigns_load_and_name_existing_presets(path: Path) -> None:
+    """Every shipped campaign file validates, and each entry's preset is a file of the
+    campaign's robot."""
+    campaign = load_campaign(path)
+    for entry in campaign.strategies:
+        preset = campaign.preset_path(entry)
+        assert preset.is_file(), preset
+        assert (
+            build_spec(campaign, entry, campaign.conditions()[0], 0, 10.0).scenario["robot"]
+            == campaign.robot
+        )

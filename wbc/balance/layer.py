@@ -10,9 +10,10 @@ actuator wrenches (eqs. 12–15), the leg-contribution coefficients α (§4) and
 Order within a tick, and why:
 
 1. ICP, case; in case 3 (double support, no plan yet) the step is planned with eq. (7) from
-   :math:`X_{COP,0}` (``plan_cop``: the support sole's point nearest the ICP, or the COP applied
-   at :math:`t_0`, the previous tick's) and the desired ICP is the centre of the clipped step's
-   polygon (:mod:`wbc.balance.step_planner`).
+   :math:`X_{COP,0}` (``plan_cop``: the support sole's point nearest the ICP — with ``mode:
+   open_loop``, which holds that COP through the step, in the sole shrunk by
+   ``step_cop_margin`` — or the COP applied at :math:`t_0`, the previous tick's) and the
+   desired ICP is the centre of the clipped step's polygon (:mod:`wbc.balance.step_planner`).
 2. α: the §4.2 law (kept in [``alpha_min``, 1 − ``alpha_min``]) while no step is planned, full
    load on the support leg once one is (the weight shift); the applied α moves toward it by at
    most ``alpha_rate`` Δt per tick from its last applied value. With no step planned it is then
@@ -243,7 +244,12 @@ class BalanceLayer:
             support = int(np.argmin(np.linalg.norm(feet.centers_xy - xi, axis=1)))
             # X_COP,0 of eq. (7): the support sole's point nearest the ICP (what the single
             # support can hold), or the COP applied at t0 (the last tick's), ``plan_cop``.
-            cop0 = soles_inner[support].project(xi)
+            sole = soles_inner[support]
+            if p.mode == "open_loop" and p.step_cop_margin > 0.0:
+                # open loop holds this COP through the step: keep it the margin inside too
+                shrunk = sole.shrunk(p.step_cop_margin)
+                sole = sole if shrunk.is_degenerate else shrunk
+            cop0 = sole.project(xi)
             if p.plan_cop == "t0" and self._cop_last is not None:
                 cop0 = self._cop_last
             corners = feet.corners_xy if self.step_placement == "capture" else None

@@ -90,13 +90,15 @@ class BalanceParams(Record):
             (:func:`wbc.balance.geometry.realisable_cop`).
         cop_margin: the desired COP is projected onto the SP shrunk by this margin [m], so that
             no foot is asked to press on its very edge (where it starts to tip).
-        step_cop_margin: during a step's single support, the desired COP is kept this much
-            further inside the support sole [m] (on top of ``cop_margin``); 0 by default, 0.04
-            in the ``alpha_split`` scenarios. The closed-loop COP of eq. (10) with the
-            time-to-touchdown gain sits on the sole's edge through most of the swing once the
-            weight shift has let the ICP run ahead; with ``alpha_split`` (exact inverse dynamics,
-            nothing keeps the foot from tipping) exo12 then fell forward after touchdown (paper
-            scenario x 0.8 with 0 and 0.01 m; 500 N x 0.075 s from rest with 0 to 0.02 m) and
+        step_cop_margin: during a step's single support, the desired COP is kept this much further
+            inside the support sole [m] (on top of ``cop_margin``); 0 by default, 0.04 in the
+            ``alpha_split`` scenarios. With ``mode: open_loop`` the COP held through the step,
+            :math:`X_{COP,0}` of eq. (7) with ``plan_cop: support_sole``, is the support sole's
+            point nearest the ICP in the sole shrunk by this margin. The closed-loop COP of eq. (10)
+            with the time-to-touchdown gain sits on the sole's edge through most of the swing once
+            the weight shift has let the ICP run ahead; with ``alpha_split`` (exact inverse
+            dynamics, nothing keeps the foot from tipping) exo12 then fell forward after touchdown
+            (paper scenario x 0.8 with 0 and 0.01 m; 500 N x 0.075 s from rest with 0 to 0.02 m) and
             stood with 0.03–0.04 m; the QP strategies, whose contact constraints hold the foot,
             stand with 0 and fell with 0.04 m after the paper scenario's push 3 (see the README).
         trunk_priority: when the trunk moment and the correction force together ask for a COP

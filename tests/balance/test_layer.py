@@ -176,6 +176,33 @@ def test_outside_sp_plan_created_and_held_until_finish_step() -> None:
     )
 
 
+@pytest.mark.parametrize("margin", [0.0, 0.02])
+def test_open_loop_holds_the_plan_cop_the_step_margin_inside_the_support_sole(
+    margin: float,
+) -> None:
+    """``mode: open_loop`` holds X_COP,0 through the step: with ``step_cop_margin`` m it is
+    the nearest point to the ICP of the left inner sole [-0.09, 0.09] x [0.06, 0.14] shrunk by
+    m (a clipping here), eq. (7) is extrapolated from it (integrated), and the single support
+    applies exactly that COP."""
+    params = BalanceParams(step_cop_margin=margin)
+    layer = BalanceLayer(MASS, params)
+    xi0 = np.array([0.2, 0.03])
+    out = run(layer, 1.0, xi0, np.array([0.05, 0.0]))
+    plan = out.plan
+    assert plan is not None and plan.support == 0
+    sole = (np.array([-0.09 + margin, 0.06 + margin]), np.array([0.09 - margin, 0.14 - margin]))
+    np.testing.assert_allclose(plan.cop_t0, np.clip(xi0, *sole), atol=1e-12)
+    np.testing.assert_allclose(plan.icp_predicted, _eq7(xi0, plan.cop_t0, params.t_s), rtol=1e-9)
+    single = layer.update(
+        1.2,
+        *state_for_icp(np.array([0.25, 0.0])),
+        feet_state((True, False)),
+        np.eye(3),
+        np.zeros(3),
+    )
+    np.testing.assert_allclose(single.cop_d, plan.cop_t0, atol=1e-12)
+
+
 def test_no_step_planned_in_single_support() -> None:
     layer = BalanceLayer(MASS)
     com, comd = state_for_icp(np.array([0.0, -0.2]))

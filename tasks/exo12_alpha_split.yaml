@@ -29,6 +29,9 @@ controller:
     sz_ratio: 0.7             # paper: stability zone = 70 % of the support polygon
     t_s: 0.35                 # machine step time [s] (paper: 1 s, its operator's)
     disturbance: observed     # the COP answers a push at once (README: the disturbance observer)
+    step_cop_margin: 0.02     # [m] the COP held through a step 2 cm further inside the support
+                              # sole: alpha_split has no contact constraint to keep the foot from
+                              # tipping (the QP presets keep 0; README, issue 13)
   stepping:
     swing_duration: 0.3       # [s]
 pushes:

@@ -296,23 +296,33 @@ def test_qp_presets_spell_out_every_knob_at_its_default(robot: str) -> None:
 
 
 PER_STRATEGY = {"adaptation", "placement"}  # the stepping keys the presets choose per strategy
+PER_STRATEGY_ICP = {"step_cop_margin"}  # ... and the one layer key
 
 
 def test_presets_share_the_scenario_but_the_controller() -> None:
     for robot in ("exo12", "talos_legs"):
         loaded = [load_scenario(ROOT / "tasks" / f"{robot}_{s}.yaml") for s in STRATEGIES]
-        for scenario in loaded[1:]:
+        first = loaded[0]
+        for scenario in loaded:
             for key in ("robot", "duration", "control", "stance", "pushes", "fall"):
-                assert getattr(scenario, key) == getattr(loaded[0], key), (robot, key)
-            assert scenario.controller.icp == loaded[0].controller.icp  # type: ignore[union-attr]
-            stepping = scenario.controller.stepping  # type: ignore[union-attr]
-            first = loaded[0].controller.stepping  # type: ignore[union-attr]
+                assert getattr(scenario, key) == getattr(first, key), (robot, key)
+            controller = scenario.controller
+            assert isinstance(controller, (WbcQpConfig, WrenchQpConfig, AlphaSplitConfig))
+            # the layer is shared but for the step COP margin: alpha_split has no contact
+            # constraint to keep the support foot from tipping (exo12: 2 cm, README)
+            icp = controller.icp.model_dump(exclude=PER_STRATEGY_ICP)
+            assert icp == first.controller.icp.model_dump(exclude=PER_STRATEGY_ICP)  # type: ignore[union-attr]
+            margin = 0.02 if (robot, controller.strategy) == ("exo12", "alpha_split") else 0.0
+            assert controller.icp.step_cop_margin == margin, (robot, controller.strategy)
             # exo12's wbc_qp steps with the ICP adaptation and the capture placement (README),
             # the others with the paper's open-loop step; everything else is shared
-            assert stepping.model_dump(exclude=PER_STRATEGY) == first.model_dump(
+            stepping = controller.stepping
+            assert stepping.model_dump(
+                exclude=PER_STRATEGY
+            ) == first.controller.stepping.model_dump(  # type: ignore[union-attr]
                 exclude=PER_STRATEGY
             )
-            adapted = robot == "exo12" and scenario.controller.strategy == "wbc_qp"  # type: ignore[union-attr]
+            adapted = robot == "exo12" and controller.strategy == "wbc_qp"
             expected = ("icp", "capture") if adapted else ("none", "clip")
             assert (stepping.adaptation, stepping.placement) == expected, (robot, stepping)
 

@@ -15,7 +15,9 @@ observer is turned off here (``icp.disturbance: none``). With it, the COP answer
 at once, the weight shift is over in 3 ms, and the backward push reverses the ICP during the
 swing. The adaptation then re-aims the step from 0.22 m forward to 0.20 m back and forward
 again, and the sole touches down early, 6 cm from the last re-aim: the robot stands, but the
-3 cm bound of a planned step does not hold.
+3 cm bound of a planned step does not hold. For the same reason the preset's 2 cm step COP
+margin is set back to 0 (the paper's open-loop COP on the sole's edge, as these pushes were
+sized): with it the robot still stands, but the sole lands 5.3 cm behind the last re-aim.
 """
 
 from __future__ import annotations
@@ -47,7 +49,7 @@ def _spec(adaptation: str) -> RunSpec:
     scenario = spec.scenario_record()
     controller = scenario.controller
     stepping = controller.stepping.model_copy(update={"adaptation": adaptation})
-    icp = controller.icp.model_copy(update={"disturbance": "none"})
+    icp = controller.icp.model_copy(update={"disturbance": "none", "step_cop_margin": 0.0})
     data = scenario.model_copy(
         update={"controller": controller.model_copy(update={"stepping": stepping, "icp": icp})}
     ).model_dump(mode="json")

@@ -34,6 +34,7 @@ Order within a tick, and why:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from typing import Any, Literal
 
@@ -46,11 +47,14 @@ from wbc.balance.geometry import GeometryCache, RealisableCop, SupportGeometry, 
 from wbc.balance.lip import cop_for_icp_rate_xy, correction_force_xy, omega0, touchdown_gain
 from wbc.balance.polygon import ConvexPolygon, as_xy
 from wbc.balance.reach import reachable_com_height
-from wbc.balance.step_planner import StepPlan, plan_step
+from wbc.balance.step_planner import StepPlan, nearest_foot, plan_depth, plan_step
 from wbc.balance.wrench import actuator_wrench_values, limit_to_support_values
 from wbc.config.balance import BalanceParams
 
 __all__ = ["BalanceLayer", "BalanceOutput", "FeetState"]
+
+#: depths of two supports' steps closer than this are a tie (the nearest foot is kept) [-]
+_DEPTH_TIE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -241,29 +245,38 @@ class BalanceLayer:
         double = all(feet.stance)
         if self.plan is None and case is BalanceCase.OUTSIDE_SP and double and may_step:
             xi = np.array([x, y])
-            support = int(np.argmin(np.linalg.norm(feet.centers_xy - xi, axis=1)))
-            # X_COP,0 of eq. (7): the support sole's point nearest the ICP (what the single
-            # support can hold), or the COP applied at t0 (the last tick's), ``plan_cop``.
-            sole = soles_inner[support]
-            if p.mode == "open_loop" and p.step_cop_margin > 0.0:
-                # open loop holds this COP through the step: keep it the margin inside too
-                shrunk = sole.shrunk(p.step_cop_margin)
-                sole = sole if shrunk.is_degenerate else shrunk
-            cop0 = sole.project(xi)
-            if p.plan_cop == "t0" and self._cop_last is not None:
-                cop0 = self._cop_last
-            corners = feet.corners_xy if self.step_placement == "capture" else None
-            plan = plan_step(
-                t,
-                xi,
-                cop0,
-                w0,
-                p.t_s,
-                feet.centers_xy,
-                float(feet.yaw[support]),
-                p.step_limits,
-                corners,
-            )
+            nearest = nearest_foot(feet.centers_xy, xi)
+            capture = self.step_placement == "capture"
+            # capture: the support whose step captures eq. (7)'s prediction deeper (the
+            # nearest foot on a tie); clip: the nearest foot, the paper's
+            plan: StepPlan | None = None
+            depth = -math.inf
+            for support in (nearest, 1 - nearest) if capture else (nearest,):
+                candidate = plan_step(
+                    t,
+                    xi,
+                    self._plan_cop(soles_inner[support], xi),
+                    w0,
+                    p.t_s,
+                    feet.centers_xy,
+                    float(feet.yaw[support]),
+                    p.step_limits,
+                    feet.corners_xy if capture else None,
+                    support,
+                )
+                score = (
+                    plan_depth(
+                        candidate,
+                        feet.centers_xy[support],
+                        feet.corners_xy[support],
+                        float(feet.yaw[support]),
+                    )
+                    if capture
+                    else 0.0
+                )
+                if plan is None or score > depth + _DEPTH_TIE:
+                    plan, depth = candidate, score
+            assert plan is not None
             if not _captures(plan, feet.corners_xy[plan.support], feet.centers_xy[plan.support]):
                 plan = replace(plan, within_reach=False)
                 self.plans_beyond_reach += 1
@@ -376,6 +389,18 @@ class BalanceLayer:
             geometry=geometry,
             icp_disturbance=delta,
         )
+
+    def _plan_cop(self, sole: ConvexPolygon, xi: np.ndarray) -> np.ndarray:
+        """X_COP,0 of eq. (7) for a step on ``sole`` (the support's inner sole): its point
+        nearest the ICP (with ``open_loop``, which holds that COP through the step, in the
+        sole shrunk by ``step_cop_margin``), or the COP applied at t0 (``plan_cop: t0``)."""
+        p = self.params
+        if p.plan_cop == "t0" and self._cop_last is not None:
+            return self._cop_last
+        if p.mode == "open_loop" and p.step_cop_margin > 0.0:
+            shrunk = sole.shrunk(p.step_cop_margin)
+            sole = sole if shrunk.is_degenerate else shrunk
+        return sole.project(xi)
 
     def _step_sole(self, sole: ConvexPolygon) -> ConvexPolygon:
         """The support sole shrunk by ``step_cop_margin`` (kept while the sole and plan are)."""

@@ -45,8 +45,10 @@ __all__ = [
     "StepPlan",
     "capture_depth",
     "clip_step",
+    "nearest_foot",
     "place_step",
     "placements",
+    "plan_depth",
     "plan_step",
     "sole_half_size",
 ]
@@ -240,6 +242,25 @@ def placements(
 _PATH = np.linspace(0.0, 1.0, 21)
 
 
+def nearest_foot(feet_xy: np.ndarray, point_xy: np.ndarray) -> int:
+    """The foot whose centre is nearest ``point_xy`` (index 0 left), the paper's support."""
+    return int(np.argmin(np.linalg.norm(np.asarray(feet_xy, float) - point_xy, axis=1)))
+
+
+def plan_depth(
+    plan: StepPlan, support_xy: np.ndarray, support_corners_xy: np.ndarray, yaw: float
+) -> float:
+    """:func:`capture_depth` [-] of the plan's predicted ICP in the polygon its step makes
+    (the support sole, corners (4, 2) and yaw [rad], and the same sole at the step)."""
+    support = np.asarray(support_xy, float)
+    hx, hy = sole_half_size(support_corners_xy, support, yaw)
+    c, s = math.cos(yaw), math.sin(yaw)
+    to_local = np.array([[c, s], [-s, c]])
+    q = (np.asarray(plan.icp_predicted, float) - support) @ to_local.T
+    d = (np.asarray(plan.step_location, float) - support) @ to_local.T
+    return float(capture_depth(q, d[None, :], (hx, hy))[0])
+
+
 def plan_step(
     t0: float,
     icp_t0: np.ndarray,
@@ -250,6 +271,7 @@ def plan_step(
     support_yaw: float,
     limits: StepLimits,
     feet_corners_xy: np.ndarray | None = None,
+    support: int | None = None,
 ) -> StepPlan:
     """Plan the step (see module docstring).
 
@@ -264,9 +286,10 @@ def plan_step(
         limits: reachable box.
         feet_corners_xy: the soles' corners (2, 4, 2) [m] for ``placement: capture``
             (:func:`place_step`); None: the ideal step clipped to the box.
+        support: the support foot; None: the one whose centre is nearest the ICP.
     """
-    distances = np.linalg.norm(feet_xy - icp_t0, axis=1)
-    support = int(np.argmin(distances))
+    if support is None:
+        support = nearest_foot(feet_xy, icp_t0)
     swing = 1 - support
     target = icp_extrapolate(icp_t0, cop_t0, w0, t_s)
     ideal = 2.0 * target - feet_xy[support]

@@ -203,6 +203,46 @@ def test_open_loop_holds_the_plan_cop_the_step_margin_inside_the_support_sole(
     np.testing.assert_allclose(single.cop_d, plan.cop_t0, atol=1e-12)
 
 
+def _hull_depth(points: np.ndarray, p: np.ndarray) -> float:
+    """Distance [m] of p inside the convex hull of points (negative outside), from scipy."""
+    from scipy.spatial import ConvexHull
+
+    equations = ConvexHull(points).equations  # n·x + b <= 0 inside, |n| = 1
+    return float(-np.max(equations[:, :2] @ p + equations[:, 2]))
+
+
+def test_capture_placement_steps_with_the_foot_whose_step_captures_deeper() -> None:
+    """ICP (0.15, -0.01): the right foot is the nearer. The box clips either foot's step at
+    0.45 m forward; with the left foot as support, eq. (7)'s prediction lies deeper in the
+    polygon its step makes (94 mm inside it against 67 mm, in scipy's hull of the eight
+    corners). ``placement: capture`` takes the left foot, ``clip`` the nearest; each plan's
+    X_COP,0 is its support's inner sole point nearest the ICP, and its prediction eq. (7)
+    integrated from there."""
+    xi0 = np.array([0.15, -0.01])
+    plans = {}
+    for placement in ("clip", "capture"):
+        layer = BalanceLayer(MASS, BalanceParams(t_s=0.35), placement)  # type: ignore[arg-type]
+        plan = run(layer, 1.0, xi0).plan
+        assert plan is not None
+        plans[placement] = plan
+    assert plans["clip"].support == 1 and plans["capture"].support == 0
+    boxes = {0: ([-0.09, 0.06], [0.09, 0.14]), 1: ([-0.09, -0.14], [0.09, -0.06])}
+    centres = {0: np.array([0.0, 0.1]), 1: np.array([0.0, -0.1])}
+    depths = {}
+    for placement, plan in plans.items():
+        np.testing.assert_allclose(plan.cop_t0, np.clip(xi0, *boxes[plan.support]), atol=1e-12)
+        np.testing.assert_allclose(plan.icp_predicted, _eq7(xi0, plan.cop_t0, 0.35), rtol=1e-9)
+        sole = np.array([[sx * 0.1, sy * 0.05] for sx in (-1, 1) for sy in (-1, 1)])
+        support = centres[plan.support] + sole
+        landed = plan.step_location + sole
+        depths[placement] = _hull_depth(np.vstack([support, landed]), plan.icp_predicted)
+    print(
+        f"prediction inside its polygon: clip {depths['clip'] * 1e3:.1f} mm, capture "
+        f"{depths['capture'] * 1e3:.1f} mm"
+    )
+    assert depths["capture"] > depths["clip"]
+
+
 def test_no_step_planned_in_single_support() -> None:
     layer = BalanceLayer(MASS)
     com, comd = state_for_icp(np.array([0.0, -0.2]))

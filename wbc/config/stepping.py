@@ -40,7 +40,9 @@ class SteppingParams(Record):
             before) or ``capture`` (the clipped ideal while it captures the predicted ICP at
             least half a sole deep, else the reachable step nearest the ideal that does, or
             that captures it deepest: :func:`wbc.balance.step_planner.place_step`). The layer's
-            plan at t0 and the adaptation both use it.
+            plan at t0 and the adaptation both use it; with ``capture`` the plan at t0 also
+            takes as support the foot whose step captures eq. (7)'s prediction deeper (the
+            nearest foot on a tie; ``clip``: the nearest, the paper's).
         adaptation_min_swing: with ``icp``, the shortest swing (lift-off to touchdown) the
             adaptation may shorten a step to [s].
         adaptation_threshold: ... the swing is sent to a new point only when it moves by more

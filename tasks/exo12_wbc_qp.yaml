@@ -33,8 +33,11 @@ controller:
   solver: daqp                # any installed qpsolvers name (proxsuite = proxqp)
   priority: weighted          # weighted | strict
   tasks:
-    # COM acceleration from the ICP layer (no gains: the layer gives the reference)
-    com: {weight: 100.0, priority: 0}
+    # COM acceleration from the ICP layer (no gains: the layer gives the reference). Weight
+    # 1000, 10 x the default, so that it outweighs the swing foot's 100: measured on the
+    # default campaign 38 -> 40 % of the LIP's region and on the sweep 37 -> 41 %, no
+    # direction worse by either (README)
+    com: {weight: 1000.0, priority: 0}
     # total ground COP at the layer's desired COP
     cop: {weight: 1.0, priority: 1}
     # dL/dt = -kd L (centroidal angular momentum)

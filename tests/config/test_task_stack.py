@@ -280,10 +280,11 @@ def test_presets_exist_and_validate(name: str, capsys: pytest.CaptureFixture[str
 def test_qp_presets_spell_out_every_knob_at_its_default(robot: str) -> None:
     data, _ = load_yaml(ROOT / "tasks" / f"{robot}_wbc_qp.yaml")
     controller = data["controller"]
-    # every task at its default but talos_legs's COP weight: its residual f_z (p - p_d) scales
-    # with the weight m g, and 30 stood more than 1 in all 16 directions (the preset says)
-    cop = {**WBC_QP_TASKS["cop"], "weight": 30.0} if robot == "talos_legs" else None
-    assert controller["tasks"] == (WBC_QP_TASKS if cop is None else {**WBC_QP_TASKS, "cop": cop})
+    # every task at its default but one weight per robot (each preset says why): talos_legs's
+    # COP (its residual f_z (p - p_d) scales with the weight m g) and exo12's COM
+    changed = {"talos_legs": ("cop", 30.0), "exo12": ("com", 1000.0)}[robot]
+    task, weight = changed
+    assert controller["tasks"] == {**WBC_QP_TASKS, task: {**WBC_QP_TASKS[task], "weight": weight}}
     assert controller["constraints"] == WBC_QP_CONSTRAINTS
     assert (controller["solver"], controller["priority"]) == ("daqp", "weighted")
     data, _ = load_yaml(ROOT / "tasks" / f"{robot}_wrench_qp.yaml")

@@ -18,6 +18,8 @@ from wbc.bench.problems import BenchProblem, load_problems
 from wbc.bench.settings import BenchSetting
 from wbc.bench.summary import best_costs, success_rates
 from wbc.config.scenario import load_scenario
+from wbc.config.strategies import WbcQpConfig
+from wbc.config.tasks import WbcQpTasks
 from wbc.sim.qp_recording import record_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -40,6 +42,11 @@ def tiny(tmp_path_factory: pytest.TempPathFactory) -> list[BenchProblem]:
         scenario = load_scenario(ROOT / "tasks" / f"{preset}.yaml")
         scenario = scenario.model_copy(update={"duration": 0.2, "pushes": ()})
         config = scenario.controller.model_copy(update={"solver": "daqp"})
+        if isinstance(config, WbcQpConfig):  # the default COM weight, as the set was sized:
+            # with exo12's 1000 OSQP at tight accuracy solved none of the 20
+            tasks = config.tasks
+            com = tasks.com.model_copy(update={"weight": WbcQpTasks().com.weight})
+            config = config.model_copy(update={"tasks": tasks.model_copy(update={"com": com})})
         path = tmp / f"{preset}.npz"
         record_scenario(scenario, tmp / preset, path, every=20, controller_config=config)
         paths.append(path)

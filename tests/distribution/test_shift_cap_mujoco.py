@@ -7,7 +7,8 @@ In MuJoCo (exo12, the default campaign's push of 34 N s at 135°, which needs a 
 the cap, each weight shift of ``wbc_qp`` and ``wrench_qp`` ends before ``stepping.shift_time``
 with the lifting foot's measured normal force under ``stepping.unload_fraction`` of the
 weight; without it, ``wbc_qp`` (the soft wrench regularisation only) keeps the foot loaded
-through the whole time-out. The cap itself is checked against its formula, phase by phase.
+through the whole time-out at the default COM task weight (the exo12 preset's 1000 unloads it
+without the cap too). The cap itself is checked against its formula, phase by phase.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from wbc.balance.contact_plan import ContactPlan, Phase
 from wbc.campaign.spec import build_spec
 from wbc.config.campaign import load_campaign
 from wbc.config.cone import ConeParams
+from wbc.config.tasks import WbcQpTasks
 from wbc.constraints.contact_wrench_cone import stance_max_forces
 from wbc.sim.runner import prepare_run
 
@@ -54,10 +56,12 @@ def test_cap_only_on_the_lifting_foot_during_the_weight_shift() -> None:
 
 
 def _weight_shifts(
-    strategy: str, shift_cap: bool
+    strategy: str, shift_cap: bool, default_com_weight: bool = False
 ) -> tuple[list[tuple[float, float]], float, float]:
     """(duration [s], lifting foot's measured load at lift-off / weight) of each weight shift
-    (the first two), with the stepping logic's ``shift_time`` and ``unload_fraction``."""
+    (the first two), with the stepping logic's ``shift_time`` and ``unload_fraction``;
+    ``default_com_weight``: ``wbc_qp``'s COM task at the default weight 100, not the exo12
+    preset's 1000."""
     campaign = load_campaign(DEFAULT)
     entry = next(e for e in campaign.strategies if e.strategy == strategy)
     spec = build_spec(campaign, entry, campaign.condition, 6, 34.0)
@@ -66,9 +70,12 @@ def _weight_shifts(
     constraints = controller.constraints
     cone = constraints.contact_wrench_cone.model_copy(update={"shift_cap": shift_cap})
     constraints = constraints.model_copy(update={"contact_wrench_cone": cone})
-    scenario = scenario.model_copy(
-        update={"controller": controller.model_copy(update={"constraints": constraints})}
-    )
+    controller = controller.model_copy(update={"constraints": constraints})
+    if default_com_weight:
+        tasks = controller.tasks
+        com = tasks.com.model_copy(update={"weight": WbcQpTasks().com.weight})
+        controller = controller.model_copy(update={"tasks": tasks.model_copy(update={"com": com})})
+    scenario = scenario.model_copy(update={"controller": controller})
     prepared = prepare_run(scenario)
     plant, runner = prepared.plant, prepared.controller
     balance = runner.controller  # type: ignore[attr-defined]
@@ -103,9 +110,10 @@ def test_the_capped_foot_lifts_off_unloaded_before_the_time_out(strategy: str) -
 
 
 def test_without_the_cap_wbc_qp_keeps_the_foot_loaded_until_the_time_out() -> None:
-    """What the cap is for: ``wbc_qp``'s soft regularisation leaves the load on the foot.
-    (``wrench_qp``'s own α row unloads it without the cap.)"""
-    uncapped, shift_time, unload = _weight_shifts("wbc_qp", False)
+    """What the cap is for: ``wbc_qp``'s soft regularisation leaves the load on the foot,
+    with its COM task at the default weight. (``wrench_qp``'s own α row unloads it without the
+    cap; so does ``wbc_qp`` with the exo12 preset's COM weight 1000, in 27 ms.)"""
+    uncapped, shift_time, unload = _weight_shifts("wbc_qp", False, default_com_weight=True)
     duration, load = uncapped[0]
     assert duration == pytest.approx(shift_time, abs=2e-3)
     assert load > unload

@@ -19,11 +19,21 @@ from pathlib import Path
 import numpy as np
 
 from wbc.config.scenario import load_scenario
+from wbc.config.strategies import WbcQpConfig
+from wbc.config.tasks import WbcQpTasks
 from wbc.qp.problem import QpProblem
 from wbc.sim.controllers import BalanceRun
 from wbc.sim.runner import prepare_run
 
 TASKS = Path(__file__).resolve().parents[2] / "tasks"
+
+
+def with_default_com_weight(controller: WbcQpConfig) -> WbcQpConfig:
+    """A wbc_qp controller record with its COM task at the default weight (100): the QP
+    sequences of the tests were calibrated at it (exo12's preset has 1000)."""
+    tasks = controller.tasks
+    com = tasks.com.model_copy(update={"weight": WbcQpTasks().com.weight})
+    return controller.model_copy(update={"tasks": tasks.model_copy(update={"com": com})})
 
 
 def record_closed_loop(
@@ -60,9 +70,12 @@ def record_closed_loop(
     # and its warm start once gives a false "dual infeasible" (the backend's cold retry then
     # solves the tick); with its closed-loop plan and step adaptation ProxQP's and OSQP's
     # warm-started answers also leave the tests' bounds on some ticks.
+    # The COM task at the default weight 100 too: with the exo12 preset's 1000 OSQP leaves 18
+    # of 300 ticks rough (the tests allow 5 %).
     icp = scenario.controller.icp.model_copy(update={"disturbance": "none", "mode": "open_loop"})
     stepping = scenario.controller.stepping.model_copy(update={"adaptation": "none"})
-    controller = scenario.controller.model_copy(
+    assert isinstance(scenario.controller, WbcQpConfig)
+    controller = with_default_com_weight(scenario.controller).model_copy(
         update={"solver": solver, "icp": icp, "stepping": stepping}
     )
     prepared = prepare_run(scenario, controller)

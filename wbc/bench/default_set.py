@@ -2,7 +2,7 @@
 
 ``tasks/<robot>_<strategy>.yaml`` for robots exo12 and talos_legs and strategies ``wrench_qp``
 and ``wbc_qp``: 8 s each at 1 kHz, quiet stance, the paper's three pushes (scaled by 0.8 on
-exo12, 0.2 on talos_legs: their headers say why) and, on exo12, one step after the third.
+exo12, 0.47 on talos_legs: their headers say why) and, on exo12, one step after the third.
 Every :data:`EVERY`-th tick is recorded (each with the controller's previous solution of the
 same workspace, for the warm start), ~2,650 problems in all. ``quick``: the first
 :data:`QUICK_DURATION` s of each (quiet stance and the first push), every

@@ -151,7 +151,9 @@ def test_ctrl_c_during_the_run_keeps_the_rows_it_says(
     log = out / "log.csv"
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
-        if log.exists() and log.read_bytes().count(b"\n") > 200:
+        # more than 200 rows below the header line (the race this once lost: the signal
+        # came with exactly 200 rows written)
+        if log.exists() and log.read_bytes().count(b"\n") > 201:
             break
         time.sleep(0.05)
     line, elapsed = _interrupt(proc, signum)

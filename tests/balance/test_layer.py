@@ -15,6 +15,7 @@ import pytest
 from balance_states import MASS, W0, G, Z, feet_state
 from scipy.integrate import solve_ivp
 from scipy.spatial import Delaunay
+from support_geometry import depth_in_hull
 
 from wbc.balance.cases import BalanceCase
 from wbc.balance.layer import BalanceLayer, BalanceOutput
@@ -203,14 +204,6 @@ def test_open_loop_holds_the_plan_cop_the_step_margin_inside_the_support_sole(
     np.testing.assert_allclose(single.cop_d, plan.cop_t0, atol=1e-12)
 
 
-def _hull_depth(points: np.ndarray, p: np.ndarray) -> float:
-    """Distance [m] of p inside the convex hull of points (negative outside), from scipy."""
-    from scipy.spatial import ConvexHull
-
-    equations = ConvexHull(points).equations  # n·x + b <= 0 inside, |n| = 1
-    return float(-np.max(equations[:, :2] @ p + equations[:, 2]))
-
-
 def test_capture_placement_steps_with_the_foot_whose_step_captures_deeper() -> None:
     """ICP (0.15, -0.01): the right foot is the nearer. The box clips either foot's step at
     0.45 m forward; with the left foot as support, eq. (7)'s prediction lies deeper in the
@@ -235,7 +228,7 @@ def test_capture_placement_steps_with_the_foot_whose_step_captures_deeper() -> N
         sole = np.array([[sx * 0.1, sy * 0.05] for sx in (-1, 1) for sy in (-1, 1)])
         support = centres[plan.support] + sole
         landed = plan.step_location + sole
-        depths[placement] = _hull_depth(np.vstack([support, landed]), plan.icp_predicted)
+        depths[placement] = depth_in_hull(np.vstack([support, landed]), plan.icp_predicted)
     print(
         f"prediction inside its polygon: clip {depths['clip'] * 1e3:.1f} mm, capture "
         f"{depths['capture'] * 1e3:.1f} mm"

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import qpsolvers
+from calibration import with_default_com_weight
 
 from wbc.bench.checks import kkt_residuals
 from wbc.bench.engine import BenchResult, run_benchmark, solve_one
@@ -19,7 +20,6 @@ from wbc.bench.settings import BenchSetting
 from wbc.bench.summary import best_costs, success_rates
 from wbc.config.scenario import load_scenario
 from wbc.config.strategies import WbcQpConfig
-from wbc.config.tasks import WbcQpTasks
 from wbc.sim.qp_recording import record_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -43,10 +43,7 @@ def tiny(tmp_path_factory: pytest.TempPathFactory) -> list[BenchProblem]:
         scenario = scenario.model_copy(update={"duration": 0.2, "pushes": ()})
         config = scenario.controller.model_copy(update={"solver": "daqp"})
         if isinstance(config, WbcQpConfig):  # the default COM weight, as the set was sized:
-            # with exo12's 1000 OSQP at tight accuracy solved none of the 20
-            tasks = config.tasks
-            com = tasks.com.model_copy(update={"weight": WbcQpTasks().com.weight})
-            config = config.model_copy(update={"tasks": tasks.model_copy(update={"com": com})})
+            config = with_default_com_weight(config)  # with 1000 OSQP tight solved 0 of 20
         path = tmp / f"{preset}.npz"
         record_scenario(scenario, tmp / preset, path, every=20, controller_config=config)
         paths.append(path)

@@ -17,12 +17,12 @@ import math
 from pathlib import Path
 
 import pytest
+from calibration import with_default_com_weight
 
 from wbc.balance.contact_plan import ContactPlan, Phase
 from wbc.campaign.spec import build_spec
 from wbc.config.campaign import load_campaign
 from wbc.config.cone import ConeParams
-from wbc.config.tasks import WbcQpTasks
 from wbc.constraints.contact_wrench_cone import stance_max_forces
 from wbc.sim.runner import prepare_run
 
@@ -72,9 +72,7 @@ def _weight_shifts(
     constraints = constraints.model_copy(update={"contact_wrench_cone": cone})
     controller = controller.model_copy(update={"constraints": constraints})
     if default_com_weight:
-        tasks = controller.tasks
-        com = tasks.com.model_copy(update={"weight": WbcQpTasks().com.weight})
-        controller = controller.model_copy(update={"tasks": tasks.model_copy(update={"com": com})})
+        controller = with_default_com_weight(controller)
     scenario = scenario.model_copy(update={"controller": controller})
     prepared = prepare_run(scenario)
     plant, runner = prepared.plant, prepared.controller

@@ -17,23 +17,15 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from calibration import with_default_com_weight
 
 from wbc.config.scenario import load_scenario
 from wbc.config.strategies import WbcQpConfig
-from wbc.config.tasks import WbcQpTasks
 from wbc.qp.problem import QpProblem
 from wbc.sim.controllers import BalanceRun
 from wbc.sim.runner import prepare_run
 
 TASKS = Path(__file__).resolve().parents[2] / "tasks"
-
-
-def with_default_com_weight(controller: WbcQpConfig) -> WbcQpConfig:
-    """A wbc_qp controller record with its COM task at the default weight (100): the QP
-    sequences of the tests were calibrated at it (exo12's preset has 1000)."""
-    tasks = controller.tasks
-    com = tasks.com.model_copy(update={"weight": WbcQpTasks().com.weight})
-    return controller.model_copy(update={"tasks": tasks.model_copy(update={"com": com})})
 
 
 def record_closed_loop(

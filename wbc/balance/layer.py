@@ -53,7 +53,8 @@ from wbc.config.balance import BalanceParams
 
 __all__ = ["BalanceLayer", "BalanceOutput", "FeetState"]
 
-#: depths of two supports' steps closer than this are a tie (the nearest foot is kept) [-]
+#: depths D of two supports' steps closer than this are a tie (the nearest foot is kept), and
+#: a prediction this close to the step polygon's edge still counts as captured [-]
 _DEPTH_TIE = 1e-9
 
 
@@ -146,14 +147,10 @@ def _balance_output(**fields: Any) -> BalanceOutput:
     return out
 
 
-def _captures(plan: StepPlan, support_corners_xy: np.ndarray, support_xy: np.ndarray) -> bool:
-    """Whether eq. (7)'s prediction lies in the polygon the clipped step makes: the hull of the
-    support sole's corners and the same corners moved by the step (the swing sole lands
-    parallel to the support sole at ``plan.step_location``)."""
-    corners = np.asarray(support_corners_xy, float)
-    offset = np.asarray(plan.step_location, float) - np.asarray(support_xy, float)
-    landed = ConvexPolygon.hull(np.vstack([corners, corners + offset]))
-    return landed.contains(plan.icp_predicted)
+def _shrunk(sole: ConvexPolygon, margin: float) -> ConvexPolygon:
+    """``sole`` shrunk by ``margin`` [m], or ``sole`` itself when nothing would be left."""
+    shrunk = sole.shrunk(margin)
+    return sole if shrunk.is_degenerate else shrunk
 
 
 class BalanceLayer:
@@ -248,7 +245,8 @@ class BalanceLayer:
             nearest = nearest_foot(feet.centers_xy, xi)
             capture = self.step_placement == "capture"
             # capture: the support whose step captures eq. (7)'s prediction deeper (the
-            # nearest foot on a tie); clip: the nearest foot, the paper's
+            # nearest foot on a tie); clip: the nearest foot, the paper's. The depth D of the
+            # prediction in the step's polygon also says whether the step captures (D >= 0).
             plan: StepPlan | None = None
             depth = -math.inf
             for support in (nearest, 1 - nearest) if capture else (nearest,):
@@ -264,20 +262,16 @@ class BalanceLayer:
                     feet.corners_xy if capture else None,
                     support,
                 )
-                score = (
-                    plan_depth(
-                        candidate,
-                        feet.centers_xy[support],
-                        feet.corners_xy[support],
-                        float(feet.yaw[support]),
-                    )
-                    if capture
-                    else 0.0
+                score = plan_depth(
+                    candidate,
+                    feet.centers_xy[support],
+                    feet.corners_xy[support],
+                    float(feet.yaw[support]),
                 )
                 if plan is None or score > depth + _DEPTH_TIE:
                     plan, depth = candidate, score
             assert plan is not None
-            if not _captures(plan, feet.corners_xy[plan.support], feet.centers_xy[plan.support]):
+            if depth < -_DEPTH_TIE:  # the prediction outside the polygon the step makes
                 plan = replace(plan, within_reach=False)
                 self.plans_beyond_reach += 1
             self.plan = plan
@@ -398,16 +392,14 @@ class BalanceLayer:
         if p.plan_cop == "t0" and self._cop_last is not None:
             return self._cop_last
         if p.mode == "open_loop" and p.step_cop_margin > 0.0:
-            shrunk = sole.shrunk(p.step_cop_margin)
-            sole = sole if shrunk.is_degenerate else shrunk
+            sole = _shrunk(sole, p.step_cop_margin)
         return sole.project(xi)
 
     def _step_sole(self, sole: ConvexPolygon) -> ConvexPolygon:
         """The support sole shrunk by ``step_cop_margin`` (kept while the sole and plan are)."""
         cache = self._step_sole_cache
         if cache is None or cache[0] is not sole or cache[1] is not self.plan:
-            shrunk = sole.shrunk(self.params.step_cop_margin)
-            cache = (sole, self.plan, sole if shrunk.is_degenerate else shrunk)
+            cache = (sole, self.plan, _shrunk(sole, self.params.step_cop_margin))
             self._step_sole_cache = cache
         return cache[2]
 

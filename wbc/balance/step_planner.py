@@ -147,17 +147,20 @@ def capture_depth(
     return 1.0 - gauge.min(axis=-1)
 
 
+def _to_sole(yaw: float) -> np.ndarray:
+    """Rotation (2, 2) from the ground plane to a sole's frame of yaw ``yaw`` [rad]: rows are
+    the sole's forward and lateral axes."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, s], [-s, c]])
+
+
 def sole_half_size(
     corners_xy: np.ndarray, centre_xy: np.ndarray, yaw: float
 ) -> tuple[float, float]:
     """Half length and half width [m] of a sole rectangle from its corners (4, 2), centre (2,)
     and yaw [rad], all in the world's ground plane."""
-    c, s = math.cos(yaw), math.sin(yaw)
-    d = np.asarray(corners_xy, float) - np.asarray(centre_xy, float)
-    return (
-        float(np.max(np.abs(c * d[:, 0] + s * d[:, 1]))),
-        float(np.max(np.abs(-s * d[:, 0] + c * d[:, 1]))),
-    )
+    local = np.abs((np.asarray(corners_xy, float) - np.asarray(centre_xy, float)) @ _to_sole(yaw).T)
+    return float(local[:, 0].max()), float(local[:, 1].max())
 
 
 def place_step(
@@ -216,8 +219,7 @@ def placements(
     support sole's smaller half size [m]."""
     support = np.asarray(support_xy, float)
     hx, hy = sole_half_size(support_corners_xy, support, support_yaw)
-    c, s = math.cos(support_yaw), math.sin(support_yaw)
-    to_local = np.array([[c, s], [-s, c]])  # rows: the sole's forward and lateral axes
+    to_local = _to_sole(support_yaw)
     q = (np.asarray(predicted_xy, float) - support) @ to_local.T  # (m, 2)
     side = 1.0 if swing == 0 else -1.0
     lateral = sorted((side * limits.min_width, side * limits.max_width))
@@ -254,8 +256,7 @@ def plan_depth(
     (the support sole, corners (4, 2) and yaw [rad], and the same sole at the step)."""
     support = np.asarray(support_xy, float)
     hx, hy = sole_half_size(support_corners_xy, support, yaw)
-    c, s = math.cos(yaw), math.sin(yaw)
-    to_local = np.array([[c, s], [-s, c]])
+    to_local = _to_sole(yaw)
     q = (np.asarray(plan.icp_predicted, float) - support) @ to_local.T
     d = (np.asarray(plan.step_location, float) - support) @ to_local.T
     return float(capture_depth(q, d[None, :], (hx, hy))[0])

@@ -71,8 +71,9 @@ class BalanceController:
         self.strategy = strategy
         self.policy = failure if isinstance(failure, FailurePolicy) else FailurePolicy(failure)
         self.policy.attach(strategy)
-        self.stepping = SteppingLogic(model.mass * (balance or BalanceParams()).g, stepping)
-        self.layer = BalanceLayer(model.mass, balance, self.stepping.params.placement)
+        params = balance or BalanceParams()
+        self.stepping = SteppingLogic(model.mass * params.g, stepping)
+        self.layer = BalanceLayer(model.mass, params, self.stepping.params.placement)
         self.half_size = model.robot.sole_half_size()
         self._local_corners = sole_corners_local(self.half_size)
         # Per leg: the hip joint (first of the chain) and the ankle joint (last but one: the two

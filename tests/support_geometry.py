@@ -1,6 +1,7 @@
-"""MuJoCo's own support geometry for the touchdown tests: sole corners from the sole sites, and
-how deep a point lies in their hull or its stability zone (scipy's hull, the paper's 70 %
-about the hull's area centroid)."""
+"""Support geometry computed independently of the library, for the touchdown tests (MuJoCo's
+sole sites) and the layer tests: sole corners from a site's pose, and how deep a point lies in
+their hull or its stability zone (scipy's hull, the paper's 70 % about the hull's area
+centroid)."""
 
 from __future__ import annotations
 

@@ -75,6 +75,7 @@ controller:
     sz_ratio: 0.7             # paper: stability zone = 70 % of the support polygon
     t_s: 0.35                 # machine step time [s] (paper: 1 s, its operator's)
     disturbance: observed     # the COP answers a push at once (README: the disturbance observer)
+    momentum: centroidal      # the ICP includes the spin a push above the COM gives (README)
   stepping:
     swing_duration: 0.3       # [s]
     adaptation: icp           # the step follows the measured ICP during the swing (README)

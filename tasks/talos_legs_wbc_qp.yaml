@@ -86,6 +86,7 @@ controller:
     t_s: 0.301                # machine step time [s] (paper: 1 s; exo12 0.35 s, by similarity)
     step_limits: {max_forward: 0.378, max_backward: 0.21, min_width: 0.172, max_width: 0.336}  # [m]
     disturbance: observed     # the COP answers a push at once (README: the disturbance observer)
+    momentum: centroidal      # the ICP includes the spin a push above the COM gives (README)
   stepping:
     swing_duration: 0.258     # [s] (exo12: 0.3 s, by similarity)
     shift_time: 0.103         # [s] (exo12: the default 0.12 s)

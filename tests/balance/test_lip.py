@@ -22,6 +22,7 @@ from wbc.balance.lip import (
     correction_force,
     icp,
     icp_extrapolate,
+    icp_with_angular_momentum,
     omega0,
 )
 
@@ -160,3 +161,47 @@ def test_correction_force_eq13_is_mass_times_eq3() -> None:
 def test_correction_force_rejects_nonpositive_height(z: float) -> None:
     with pytest.raises(ValueError):
         correction_force(70.0, np.zeros(2), np.array([0.01, 0.0]), z)
+
+
+@pytest.mark.parametrize("axis", [0, 1])
+def test_icp_with_angular_momentum_is_where_the_cop_stops_the_robot(axis: int) -> None:
+    """Planar COM under the moment balance about the COM (constant height z, mass m):
+    m ẍ = m ω²(x − p) − L̇_y/z and m ÿ = m ω²(y − p_y) + L̇_x/z, the body's spin L removed
+    quickly (L = L₀ e^{−t/τ}, τ = 2 ms), integrated with scipy. With the COP held at the ICP
+    with the angular momentum, the ICP of eq. (2) ends on the COP (to the O(τ) left by the
+    removal's finite time); with the COP at eq. (2)'s ICP it ends L₀/(m z ω) away."""
+    mass, z, g, tau = 83.0, 0.62, 9.81, 0.002
+    w0 = omega0(z, g)
+    spin = 14.0  # |L₀| [kg m²/s]: a 40 N s push 0.35 m above the COM
+    com, comd = (0.01, -0.02), (0.3, 0.2)
+    momentum = (0.0, spin) if axis == 0 else (spin, 0.0)
+    # dL/dt enters x through -L̇_y/z and y through +L̇_x/z: one sign s per axis.
+    sign = -1.0 if axis == 0 else 1.0
+
+    end = 12 * tau  # L is e^-12 of L₀ by then
+
+    def final_icp(cop: float) -> float:
+        def rhs(t: float, state: np.ndarray) -> list[float]:
+            rate = -spin / tau * math.exp(-t / tau)  # L̇ of the removed component
+            return [state[1], w0**2 * (state[0] - cop) + sign * rate / (mass * z)]
+
+        sol = solve_ivp(rhs, (0.0, end), [com[axis], comd[axis]], rtol=1e-11, atol=1e-13)
+        x, v = sol.y[:, -1]
+        return x + v / w0
+
+    with_spin = icp_with_angular_momentum(com, comd, momentum, mass, z, w0)[axis]
+    plain = icp(np.array(com), np.array(comd), w0)[axis]
+    shift = spin / (mass * z * w0)
+    assert with_spin - plain == pytest.approx(shift if axis == 0 else -shift, rel=1e-12)
+    # Held there, the COP ends under the ICP to O(τ L₀/(m z)) = 0.5 mm; held at eq. (2)'s, the
+    # ICP ends the shift away, grown by eq. (5)'s divergence over the removal.
+    assert abs(final_icp(with_spin) - with_spin) < 2.0 * tau * spin / (mass * z)
+    missed = abs(final_icp(plain) - plain)
+    assert missed == pytest.approx(shift * math.exp(w0 * end), abs=2.0 * tau * spin / (mass * z))
+
+
+def test_icp_with_angular_momentum_without_spin_is_eq2() -> None:
+    com, comd, w0 = (0.1, -0.2), (0.4, 0.3), omega0(0.8)
+    expected = icp(np.array(com), np.array(comd), w0)
+    got = icp_with_angular_momentum(com, comd, (0.0, 0.0), 50.0, 0.8, w0)
+    np.testing.assert_allclose(got, expected, rtol=0, atol=1e-15)

@@ -297,7 +297,7 @@ def test_qp_presets_spell_out_every_knob_at_its_default(robot: str) -> None:
 
 
 PER_STRATEGY = {"adaptation", "placement"}  # the stepping keys the presets choose per strategy
-PER_STRATEGY_ICP = {"step_cop_margin"}  # ... and the one layer key
+PER_STRATEGY_ICP = {"step_cop_margin", "momentum"}  # ... and the two layer keys
 
 
 def test_presets_share_the_scenario_but_the_controller() -> None:
@@ -309,12 +309,17 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
                 assert getattr(scenario, key) == getattr(first, key), (robot, key)
             controller = scenario.controller
             assert isinstance(controller, (WbcQpConfig, WrenchQpConfig, AlphaSplitConfig))
-            # the layer is shared but for the step COP margin: alpha_split has no contact
-            # constraint to keep the support foot from tipping (exo12: 2 cm, README)
+            # the layer is shared but for the step COP margin (alpha_split has no contact
+            # constraint to keep the support foot from tipping; exo12: 2 cm, README) and the ICP's
+            # momentum
             icp = controller.icp.model_dump(exclude=PER_STRATEGY_ICP)
             assert icp == first.controller.icp.model_dump(exclude=PER_STRATEGY_ICP)  # type: ignore[union-attr]
             margin = 0.02 if (robot, controller.strategy) == ("exo12", "alpha_split") else 0.0
             assert controller.icp.step_cop_margin == margin, (robot, controller.strategy)
+            # wbc_qp's ICP includes the angular momentum (README: measured on both robots, it
+            # lowered wrench_qp's region and was mixed for alpha_split)
+            momentum = "centroidal" if controller.strategy == "wbc_qp" else "linear"
+            assert controller.icp.momentum == momentum, (robot, controller.strategy)
             # exo12's wbc_qp steps with the ICP adaptation and the capture placement (README),
             # the others with the paper's open-loop step; everything else is shared
             stepping = controller.stepping

@@ -3,7 +3,8 @@ normal force of the foot about to lift off at its α share, so that the foot unl
 off on the *measured* load, as ``alpha_split``'s feet do, instead of at the stepping logic's
 time-out.
 
-In MuJoCo (exo12, the default campaign's push of 34 N s at 135°, which needs a step): with
+In MuJoCo (exo12, the default campaign's push of 36 N s at 135°, which needs a step: 34 N s did
+until ``wbc_qp``'s ICP took in the body's spin, ``icp.momentum``, and it stood without one): with
 the cap, each weight shift of ``wbc_qp`` and ``wrench_qp`` ends before ``stepping.shift_time``
 with the lifting foot's measured normal force under ``stepping.unload_fraction`` of the
 weight; without it, ``wbc_qp`` (the soft wrench regularisation only) keeps the foot loaded
@@ -64,7 +65,7 @@ def _weight_shifts(
     preset's 1000."""
     campaign = load_campaign(DEFAULT)
     entry = next(e for e in campaign.strategies if e.strategy == strategy)
-    spec = build_spec(campaign, entry, campaign.condition, 6, 34.0)
+    spec = build_spec(campaign, entry, campaign.condition, 6, 36.0)
     scenario = spec.scenario_record()
     controller = scenario.controller
     constraints = controller.constraints

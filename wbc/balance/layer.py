@@ -44,7 +44,13 @@ from wbc.balance.alpha import alpha_from_beta_gamma, beta_gamma_xy, geometric_al
 from wbc.balance.cases import BalanceCase, classify_xy
 from wbc.balance.disturbance import IcpDisturbanceObserver
 from wbc.balance.geometry import GeometryCache, RealisableCop, SupportGeometry, alpha_interval_xy
-from wbc.balance.lip import cop_for_icp_rate_xy, correction_force_xy, omega0, touchdown_gain
+from wbc.balance.lip import (
+    cop_for_icp_rate_xy,
+    correction_force_xy,
+    icp_with_angular_momentum,
+    omega0,
+    touchdown_gain,
+)
 from wbc.balance.polygon import ConvexPolygon, as_xy
 from wbc.balance.reach import reachable_com_height
 from wbc.balance.step_planner import StepPlan, nearest_foot, plan_depth, plan_step
@@ -222,9 +228,12 @@ class BalanceLayer:
         trunk_rotation: np.ndarray,
         trunk_omega_world: np.ndarray,
         may_step: bool = True,
+        angular_momentum: np.ndarray | None = None,
     ) -> BalanceOutput:
         """One tick of the layer (see module docstring); ``may_step`` False: no new step is
         planned in case 3 (the ICP is brought back toward the SZ as in case 2).
+        ``angular_momentum``: the centroidal angular momentum (3,) [kg m²/s], world axes, which
+        the ICP includes with ``momentum: centroidal`` (ignored with ``linear``).
 
         The ground-plane work runs on Python floats (points as x, y pairs); the output's arrays
         are built once at the end."""
@@ -234,7 +243,11 @@ class BalanceLayer:
         if self.z_ref is None:
             self.z_ref = cz
         w0 = omega0(cz, p.g)
-        x, y = cx + vx / w0, cy + vy / w0  # the ICP, eq. (2)
+        if p.momentum == "centroidal" and angular_momentum is not None:
+            lx, ly, _ = np.asarray(angular_momentum, float).tolist()
+            x, y = icp_with_angular_momentum((cx, cy), (vx, vy), (lx, ly), self.mass, cz, w0)
+        else:
+            x, y = cx + vx / w0, cy + vy / w0  # the ICP, eq. (2)
         geometry = self.geometry.get(feet.corners_xy, feet.stance)
         sp, sz = geometry.sp, geometry.sz
         soles_inner, sp_inner = geometry.soles_inner, geometry.sp_inner

@@ -27,6 +27,7 @@ __all__ = [
     "correction_force_xy",
     "icp",
     "icp_extrapolate",
+    "icp_with_angular_momentum",
     "omega0",
     "touchdown_gain",
 ]
@@ -50,6 +51,40 @@ def omega0(z_com: float, g: float = GRAVITY) -> float:
 def icp(com_xy: np.ndarray, comd_xy: np.ndarray, w0: float) -> np.ndarray:
     """ICP, eq. (2)/(6): :math:`\\xi = x + \\dot x / \\omega_0` [m]."""
     return np.asarray(com_xy) + np.asarray(comd_xy) / w0
+
+
+def icp_with_angular_momentum(
+    com_xy: tuple[float, float],
+    comd_xy: tuple[float, float],
+    angular_momentum: tuple[float, float],
+    mass: float,
+    z_com: float,
+    w0: float,
+) -> tuple[float, float]:
+    """ICP with the centroidal angular momentum folded in [m] (``icp.momentum: centroidal``).
+
+    With a centroidal angular momentum L [kg m²/s] (about the COM, world axes) the moment
+    balance about the COM at constant height gives, per ground axis,
+
+    .. math::
+       m\\ddot x = m\\omega_0^2 (x - p) - \\dot L_y / z, \\qquad
+       m\\ddot y = m\\omega_0^2 (y - p_y) + \\dot L_x / z
+
+    so :math:`m\\dot x + L_y / z` (and :math:`m\\dot y - L_x / z`) changes only through the COP,
+    as the LIP's momentum does: bringing the body's spin to rest through the ground adds
+    :math:`(L_y, -L_x)/(m z)` to the COM velocity. The ICP of that velocity,
+
+    .. math:: \\xi = x + \\bigl(\\dot x + (L_y, -L_x)/(m z)\\bigr)/\\omega_0,
+
+    is where the COP must go to stop the robot once L is removed (exactly so for a quick
+    removal; L left for a time T moves it by :math:`-\\int L/(m z)` dt, toward eq. (2)'s).
+    With L = 0 it is eq. (2).
+    """
+    scale = 1.0 / (mass * z_com)
+    return (
+        com_xy[0] + (comd_xy[0] + scale * angular_momentum[1]) / w0,
+        com_xy[1] + (comd_xy[1] - scale * angular_momentum[0]) / w0,
+    )
 
 
 def icp_extrapolate(icp_t0: np.ndarray, cop: np.ndarray, w0: float, t: float) -> np.ndarray:

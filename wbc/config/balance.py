@@ -132,6 +132,13 @@ class BalanceParams(Record):
             of the LIP's region (alpha_split), 24 → 29 % (wrench_qp), 24 → 32 % (wbc_qp); see
             the README.
         disturbance_time_constant: time constant τ of the observer's low-pass [s].
+        momentum: what the ICP is computed from. ``linear`` (eq. 2, the paper's): the COM
+            velocity alone. ``centroidal``: with the centroidal angular momentum L [kg m²/s]
+            added as the linear momentum its removal through the ground gives,
+            :math:`\\xi = c + (\\dot c + (L_y, -L_x)/(m z))/\\omega_0`
+            (:func:`wbc.balance.lip.icp_with_angular_momentum`): a push above the COM leaves
+            the body spinning, and stopping the spin moves the COM on by L/(m z). See the
+            README for the measured comparison.
     """
 
     k_icp: PositiveFloat = 100.0
@@ -161,3 +168,4 @@ class BalanceParams(Record):
     step_limits: StepLimits = Field(default_factory=StepLimits)
     disturbance: Literal["none", "observed"] = "none"
     disturbance_time_constant: PositiveFloat = 0.01
+    momentum: Literal["linear", "centroidal"] = "linear"

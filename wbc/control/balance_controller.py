@@ -126,6 +126,14 @@ class BalanceController:
             self.leg_length,
         )
 
+    def _angular_momentum(self) -> np.ndarray | None:
+        """The centroidal angular momentum :math:`(A_G v)_{3:6}` (3,) [kg m²/s], world axes,
+        where the layer's ICP includes it (``icp.momentum: centroidal``), else None."""
+        if self.layer.params.momentum != "centroidal":
+            return None
+        model = self.model
+        return model.A_G[3:6] @ model.v
+
     def compute(self, measurement: Measurement) -> np.ndarray:
         """Joint torques (nj,) [N m] for one measurement; updates the model at its (q, v).
 
@@ -206,6 +214,7 @@ class BalanceController:
             model.base_rotation,
             model.base_omega_world,
             stepping.may_step,
+            self._angular_momentum(),
         )
         if (
             self.layer.plan is None

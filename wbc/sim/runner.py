@@ -447,7 +447,8 @@ def run_prepared(
     gc.freeze()
     wall0 = time.perf_counter()
     tick = 0
-    last_polygon: np.ndarray | None = None
+    last_polygon: np.ndarray | None = None  # the last one written
+    seen_polygon: np.ndarray | None = None  # the last one compared
     stopped: ControllerStopped | None = None
     nan_tail = (np.nan,) * (len(_COLUMNS_STATE) - 10 + 2 * len(joints))  # contacts and torques
     recorder = Recorder(log_path, columns)
@@ -465,9 +466,13 @@ def run_prepared(
                     break
                 com, vcom, extra = model.com.copy(), model.vcom.copy(), controller.extra_row()
                 polygon = controller.support_polygon()
-                if polygon is not None and _polygon_changed(polygon, last_polygon):
-                    polygons.write(json.dumps({"t": t, "sp": polygon.tolist()}) + "\n")
-                    last_polygon = polygon
+                # The layer keeps its support geometry (the same array) until it is rebuilt:
+                # the same array as the tick before was compared then.
+                if polygon is not None and polygon is not seen_polygon:
+                    seen_polygon = polygon
+                    if _polygon_changed(polygon, last_polygon):
+                        polygons.write(json.dumps({"t": t, "sp": polygon.tolist()}) + "\n")
+                        last_polygon = polygon
                 state = plant.step(tau)
                 if (tick - 1) % every == 0:
                     # State at the tick's start; measured contact = the forces during the tick.

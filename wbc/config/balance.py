@@ -119,9 +119,10 @@ class BalanceParams(Record):
             moved, equal to a fresh computation to round-off). In MuJoCo a loaded stance sole's
             corners creep by a median 1.3 µm per 1 ms tick (exo12 wbc_qp preset), so with 0
             the geometry is refreshed on every tick; 1e-5 m (1/1000 of the default COP margin)
-            skips most refreshes. The exo12 wbc_qp preset's push 3 sits at a bifurcation: a
-            geometry error of 3e-5 m (or the push scaled by 1.001) turns its 3-step recovery
-            into a 2-step one.
+            skips most refreshes. When this was set, the exo12 wbc_qp preset's push 3 sat at a
+            bifurcation: a geometry error of 3e-5 m (or the push scaled by 1.001) turned its
+            3-step recovery into a 2-step one (the preset now stands through it without a
+            step, since ``momentum: centroidal``).
         step_limits: reachable step box.
         disturbance: ``none`` (the paper's eq. 10) or ``observed``: the ICP's disturbance rate
             :math:`\\delta` is estimated every tick from the residual of the ICP dynamics with

@@ -48,9 +48,8 @@ controller:
       yaw_moment: true        # bound the yaw moment too (full wrench cone)
       cop_margin: 0.01        # COP rows on the sole shrunk by this [m]
       min_share: 0.05         # least share of the weight per foot in double support
-      shift_cap: false         # true: the lifting foot capped at its α share during the weight
-                               # shift; its α row already unloads it (default campaign: 38.0 -> 36.8
-                               # N s at 135°, 35.8 -> 31.9 at 315°, no direction better), so off
+      shift_cap: true          # weight shift: the lifting foot capped at its α share of F_act,z
+                               # (its α row alone left it loaded past the time-out at 135°, 41 N s)
   icp:
     k_icp: 100.0              # paper [1/s]
     sz_ratio: 0.7             # paper: stability zone = 70 % of the support polygon

@@ -289,11 +289,9 @@ def test_qp_presets_spell_out_every_knob_at_its_default(robot: str) -> None:
     assert (controller["solver"], controller["priority"]) == ("daqp", "weighted")
     data, _ = load_yaml(ROOT / "tasks" / f"{robot}_wrench_qp.yaml")
     assert data["controller"]["tasks"] == WRENCH_QP_TASKS
-    # every knob at its default but the weight shift's cap: its α row already unloads the
-    # lifting foot, and the cap cost two directions of the default campaign (the preset says)
-    assert data["controller"]["constraints"] == {
-        "contact_wrench_cone": {**CONE, "shift_cap": False}
-    }
+    # every knob at its default, the weight shift's cap too (README: its α row alone left the
+    # lifting foot loaded past the time-out)
+    assert data["controller"]["constraints"] == {"contact_wrench_cone": CONE}
 
 
 PER_STRATEGY = {"adaptation", "placement"}  # the stepping keys the presets choose per strategy

@@ -43,3 +43,20 @@ def test_controller_icp_includes_the_angular_momentum(momentum: str) -> None:
         expected += np.array((spin[1], -spin[0])) / (mass * com[2] * w0)
     assert abs(spin[1]) > 1.0  # a spin that moves the ICP by centimetres, as meant
     np.testing.assert_allclose(icp, expected, rtol=0, atol=1e-12)
+
+
+def test_centroidal_without_the_angular_momentum_is_refused() -> None:
+    """No silent fall-back to eq. (2): a layer asked for the centroidal ICP needs L."""
+    standing = build_standing("exo12_wbc_qp")
+    controller = standing.controller
+    controller.compute(standing.measurement)  # the model at the standing state
+    model = controller.model
+    with pytest.raises(ValueError, match="centroidal needs the angular momentum"):
+        controller.layer.update(
+            0.0,
+            model.com,
+            model.vcom,
+            controller.feet_state(),
+            model.base_rotation,
+            model.base_omega_world,
+        )

@@ -233,7 +233,8 @@ class BalanceLayer:
         """One tick of the layer (see module docstring); ``may_step`` False: no new step is
         planned in case 3 (the ICP is brought back toward the SZ as in case 2).
         ``angular_momentum``: the centroidal angular momentum (3,) [kg m²/s], world axes, which
-        the ICP includes with ``momentum: centroidal`` (ignored with ``linear``).
+        the ICP includes with ``momentum: centroidal`` (required then; ignored with
+        ``linear``).
 
         The ground-plane work runs on Python floats (points as x, y pairs); the output's arrays
         are built once at the end."""
@@ -243,7 +244,9 @@ class BalanceLayer:
         if self.z_ref is None:
             self.z_ref = cz
         w0 = omega0(cz, p.g)
-        if p.momentum == "centroidal" and angular_momentum is not None:
+        if p.momentum == "centroidal":
+            if angular_momentum is None:
+                raise ValueError("icp.momentum: centroidal needs the angular momentum")
             lx, ly, _ = np.asarray(angular_momentum, float).tolist()
             x, y = icp_with_angular_momentum((cx, cy), (vx, vy), (lx, ly), self.mass, cz, w0)
         else:

@@ -159,8 +159,17 @@ def sole_half_size(
 ) -> tuple[float, float]:
     """Half length and half width [m] of a sole rectangle from its corners (4, 2), centre (2,)
     and yaw [rad], all in the world's ground plane."""
-    local = np.abs((np.asarray(corners_xy, float) - np.asarray(centre_xy, float)) @ _to_sole(yaw).T)
-    return float(local[:, 0].max()), float(local[:, 1].max())
+    return _sole_frame(corners_xy, centre_xy, yaw)[0]
+
+
+def _sole_frame(
+    corners_xy: np.ndarray, centre_xy: np.ndarray, yaw: float
+) -> tuple[tuple[float, float], np.ndarray]:
+    """The sole's half size [m] (:func:`sole_half_size`) and its rotation from the ground plane
+    (:func:`_to_sole`), for work in the support sole's frame."""
+    to_local = _to_sole(yaw)
+    local = np.abs((np.asarray(corners_xy, float) - np.asarray(centre_xy, float)) @ to_local.T)
+    return (float(local[:, 0].max()), float(local[:, 1].max())), to_local
 
 
 def place_step(
@@ -218,8 +227,7 @@ def placements(
     :func:`capture_depth` of each predicted ICP in the polygon its step makes (m,) [-] and the
     support sole's smaller half size [m]."""
     support = np.asarray(support_xy, float)
-    hx, hy = sole_half_size(support_corners_xy, support, support_yaw)
-    to_local = _to_sole(support_yaw)
+    (hx, hy), to_local = _sole_frame(support_corners_xy, support, support_yaw)
     q = (np.asarray(predicted_xy, float) - support) @ to_local.T  # (m, 2)
     side = 1.0 if swing == 0 else -1.0
     lateral = sorted((side * limits.min_width, side * limits.max_width))
@@ -255,11 +263,10 @@ def plan_depth(
     """:func:`capture_depth` [-] of the plan's predicted ICP in the polygon its step makes
     (the support sole, corners (4, 2) and yaw [rad], and the same sole at the step)."""
     support = np.asarray(support_xy, float)
-    hx, hy = sole_half_size(support_corners_xy, support, yaw)
-    to_local = _to_sole(yaw)
+    half, to_local = _sole_frame(support_corners_xy, support, yaw)
     q = (np.asarray(plan.icp_predicted, float) - support) @ to_local.T
     d = (np.asarray(plan.step_location, float) - support) @ to_local.T
-    return float(capture_depth(q, d[None, :], (hx, hy))[0])
+    return float(capture_depth(q, d[None, :], half)[0])
 
 
 def plan_step(

@@ -76,10 +76,13 @@ controller:
     t_s: 0.35                 # machine step time [s] (paper: 1 s, its operator's)
     disturbance: observed     # the COP answers a push at once (README: the disturbance observer)
     momentum: centroidal      # the ICP includes the spin a push above the COM gives (README)
+    step_cop: follow          # a step's COP: the support sole's point nearest the ICP now (README)
   stepping:
     swing_duration: 0.3       # [s]
     adaptation: icp           # the step follows the measured ICP during the swing (README)
     placement: capture        # a clipped step lands where it captures the ICP (README)
+    shift_time: 0.06          # [s] the weight-shift ramp (default 0.12; README)
+    touchdown: height         # a sole low at the swing's end has landed, loaded or not (README)
 pushes:
   - body: phantom
     force: [80.0, 0.0, 0.0]      # paper 100 N forward x 0.8 [N]

@@ -19,7 +19,7 @@
 # Stepping: exo12's step box, step time and swing carried to talos_legs's legs by dynamic
 # similarity (wbc/model/leg_geometry.py: lengths x the leg length, 0.705 / 0.840 m, times x the
 # square root of the standing COM height, 0.619 / 0.835 m), as printed by
-#   python3 -m wbc models talos_legs --stepping-from tasks/exo12_wbc_qp.yaml
+#   python3 -m wbc models talos_legs --stepping-from tasks/exo12_alpha_split.yaml
 name: talos_legs_alpha_split
 robot: talos_legs
 duration: 8.0                 # [s] after settling

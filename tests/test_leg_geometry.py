@@ -65,7 +65,9 @@ def test_exo12_leg_is_its_design_length() -> None:
 
 
 def _exo12_preset() -> tuple[object, object]:
-    scenario = load_scenario(TASKS / "exo12_wbc_qp.yaml")
+    """exo12's shared step box and timing: the alpha_split preset's (its wbc_qp preset has a
+    shorter weight shift of its own, README)."""
+    scenario = load_scenario(TASKS / "exo12_alpha_split.yaml")
     return scenario.controller.icp, scenario.controller.stepping
 
 
@@ -114,9 +116,10 @@ def _similar_keys(text: str) -> dict[str, object]:
 def test_models_prints_the_similar_stepping_of_a_robot(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
-    """``wbc models talos_legs --stepping-from tasks/exo12_wbc_qp.yaml`` prints YAML whose
+    """``wbc models talos_legs --stepping-from tasks/exo12_alpha_split.yaml`` prints YAML whose
     values are :func:`similar_stepping`'s."""
-    assert main(["models", "talos_legs", "--stepping-from", str(TASKS / "exo12_wbc_qp.yaml")]) == 0
+    path = str(TASKS / "exo12_alpha_split.yaml")
+    assert main(["models", "talos_legs", "--stepping-from", path]) == 0
     printed = _similar_keys(capsys.readouterr().out)
     icp, stepping = _exo12_preset()
     talos_icp, talos_stepping = similar_stepping(

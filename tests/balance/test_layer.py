@@ -204,6 +204,58 @@ def test_open_loop_holds_the_plan_cop_the_step_margin_inside_the_support_sole(
     np.testing.assert_allclose(single.cop_d, plan.cop_t0, atol=1e-12)
 
 
+@pytest.mark.parametrize("margin", [0.0, 0.02])
+def test_follow_puts_the_step_cop_at_the_support_sole_point_nearest_the_icp_now(
+    margin: float,
+) -> None:
+    """``step_cop: follow``: from the plan to touchdown the COP is the point of the support's
+    inner sole [-0.09, 0.09] x [0.06, 0.14], shrunk by ``step_cop_margin``, nearest the ICP of
+    this tick (a clipping here), where ``hold`` keeps X_COP,0."""
+    params = BalanceParams(step_cop="follow", step_cop_margin=margin)
+    layer = BalanceLayer(MASS, params)
+    xi0 = np.array([0.2, 0.03])
+    plan = run(layer, 1.0, xi0, np.array([0.05, 0.0])).plan
+    assert plan is not None and plan.support == 0
+    sole = (np.array([-0.09 + margin, 0.06 + margin]), np.array([0.09 - margin, 0.14 - margin]))
+    np.testing.assert_allclose(plan.cop_t0, np.clip(xi0, *sole), atol=1e-12)  # eq. (7)'s
+    for t, xi, stance in (
+        (1.1, (0.25, 0.12), (True, True)),  # the weight shift
+        (1.2, (0.25, 0.0), (True, False)),
+        (1.3, (-0.2, 0.3), (True, False)),
+    ):
+        out = layer.update(
+            t, *state_for_icp(np.array(xi)), feet_state(stance), np.eye(3), np.zeros(3)
+        )
+        assert out.plan is plan
+        np.testing.assert_allclose(out.cop_d, np.clip(xi, *sole), atol=1e-12)
+
+
+@pytest.mark.parametrize("step_cop", ["hold", "follow"])
+def test_follow_keeps_a_drift_along_the_sole_edge_from_growing(step_cop: str) -> None:
+    """A LIP in single support on the left sole (the layer in the loop at 1 kHz, eq. (5)
+    integrated in 0.1 ms sub-steps), its ICP beyond the sole's front edge and a disturbance
+    δ = 0.1 m/s along that edge (a push that goes on). With ``follow`` the COP slides with the
+    ICP along the edge: ξ − p stays normal to it, so the distance from the edge grows as
+    d₀ e^{ωt} and the drift along it only as δ t. With ``hold`` (X_COP,0 fixed) the drift grows
+    as δ (e^{ωt} − 1)/ω, eq. (5)'s closed form."""
+    layer = BalanceLayer(MASS, BalanceParams(step_cop=step_cop))
+    xi0 = np.array([0.2, 0.1])
+    plan = run(layer, 0.0, xi0, np.array([0.05, 0.0])).plan
+    assert plan is not None and plan.support == 0
+    np.testing.assert_allclose(plan.cop_t0, [0.09, 0.1], atol=1e-12)
+    delta, duration, dt = np.array([0.0, 0.1]), 0.3, 1e-4
+    stance = feet_state((True, False))
+    xi = xi0.copy()
+    for k in range(1, round(duration / 1e-3) + 1):
+        out = layer.update(k * 1e-3, *state_for_icp(xi), stance, np.eye(3), np.zeros(3))
+        for _ in range(10):
+            xi = xi + dt * (W0 * (xi - out.cop_d) + delta)
+    growth = np.exp(W0 * duration)  # 300 ticks of 1 ms integrated from ξ₀
+    np.testing.assert_allclose(xi[0] - 0.09, 0.11 * growth, rtol=2e-3)  # off the front edge
+    expected = duration if step_cop == "follow" else (growth - 1.0) / W0
+    np.testing.assert_allclose(xi[1] - 0.1, delta[1] * expected, rtol=5e-3)  # along it
+
+
 def test_capture_placement_steps_with_the_foot_whose_step_captures_deeper() -> None:
     """ICP (0.15, -0.01): the right foot is the nearer. The box clips either foot's step at
     0.45 m forward; with the left foot as support, eq. (7)'s prediction lies deeper in the

@@ -294,8 +294,15 @@ def test_qp_presets_spell_out_every_knob_at_its_default(robot: str) -> None:
     assert data["controller"]["constraints"] == {"contact_wrench_cone": CONE}
 
 
-PER_STRATEGY = {"adaptation", "placement"}  # the stepping keys the presets choose per strategy
-PER_STRATEGY_ICP = {"step_cop_margin", "momentum"}  # ... and the two layer keys
+def adapted_robot(robot: str, strategy: str) -> bool:
+    """The one preset that steps with the ICP adaptation, the capture placement and the
+    following step COP: exo12's wbc_qp."""
+    return robot == "exo12" and strategy == "wbc_qp"
+
+
+# the stepping keys the presets choose per strategy
+PER_STRATEGY = {"adaptation", "placement", "shift_time", "touchdown"}
+PER_STRATEGY_ICP = {"step_cop_margin", "momentum", "step_cop"}  # ... and the three layer keys
 
 
 def test_presets_share_the_scenario_but_the_controller() -> None:
@@ -318,6 +325,10 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
             # lowered wrench_qp's region and was mixed for alpha_split)
             momentum = "centroidal" if controller.strategy == "wbc_qp" else "linear"
             assert controller.icp.momentum == momentum, (robot, controller.strategy)
+            # exo12's wbc_qp keeps a step's COP at the support sole's point nearest the ICP
+            # (README: measured, it lost 0° for the other two strategies)
+            step_cop = "follow" if adapted_robot(robot, controller.strategy) else "hold"
+            assert controller.icp.step_cop == step_cop, (robot, controller.strategy)
             # exo12's wbc_qp steps with the ICP adaptation and the capture placement (README),
             # the others with the paper's open-loop step; everything else is shared
             stepping = controller.stepping
@@ -326,9 +337,14 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
             ) == first.controller.stepping.model_dump(  # type: ignore[union-attr]
                 exclude=PER_STRATEGY
             )
-            adapted = robot == "exo12" and controller.strategy == "wbc_qp"
+            adapted = adapted_robot(robot, controller.strategy)
             expected = ("icp", "capture") if adapted else ("none", "clip")
             assert (stepping.adaptation, stepping.placement) == expected, (robot, stepping)
+            # ... with a shorter weight shift and a touchdown on the sole's height (README);
+            # talos_legs's shift time is its own geometry's (0.103 s)
+            shift = 0.06 if adapted else (0.103 if robot == "talos_legs" else 0.12)
+            assert stepping.shift_time == shift, (robot, controller.strategy)
+            assert stepping.touchdown == ("height" if adapted else "load"), (robot, stepping)
 
 
 def test_talos_presets_push_at_exo12s_pushes_times_the_mass_ratio() -> None:

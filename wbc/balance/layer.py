@@ -23,7 +23,9 @@ Order within a tick, and why:
 3. Desired COP: eq. (10); during a step with the time-to-touchdown gain
    :func:`~wbc.balance.lip.touchdown_gain`, so that eq. (7) holds at touchdown from the ICP
    measured now (closed loop: a push that goes on after :math:`t_0` is corrected), in single
-   support kept ``step_cop_margin`` further inside the support sole. It is then
+   support kept ``step_cop_margin`` further inside the support sole (``mode: open_loop``: no
+   eq. (10) during a step, the COP is :math:`X_{COP,0}` held, ``step_cop: hold``, or the
+   support sole's point nearest the ICP now, ``follow``). It is then
    moved to the nearest point eq. (1) can realise with the applied α
    (:class:`~wbc.balance.geometry.RealisableCop`), so that the distribution can apply α as
    it is and the COP together. With ``disturbance: observed`` and no step planned, the
@@ -186,6 +188,7 @@ class BalanceLayer:
         self._cop_last: np.ndarray | None = None
         self._t_last: float | None = None
         self._step_sole_cache: tuple[ConvexPolygon, StepPlan | None, ConvexPolygon] | None = None
+        self._support_sole_cache: tuple[ConvexPolygon, ConvexPolygon] | None = None
         #: steps planned whose eq. (7) prediction the reachable step cannot capture
         #: (:attr:`StepPlan.within_reach` False), since construction or the last :meth:`reset`
         self.plans_beyond_reach = 0
@@ -314,7 +317,10 @@ class BalanceLayer:
         cop_raw = cop_for_icp_rate_xy(x, y, x_d, y_d, w0, k_icp)
         cop_raw = (cop_raw[0] + shift_x, cop_raw[1] + shift_y)
         if plan is not None and open_loop:
-            cop_raw = as_xy(plan.cop_t0)  # open_loop: held open loop where eq. (7) assumed it
+            if p.step_cop == "follow":  # the support sole's point nearest the ICP now
+                cop_raw = self._support_sole(soles_inner[plan.support]).project_xy(x, y)
+            else:  # hold: open loop, where eq. (7) assumed it
+                cop_raw = as_xy(plan.cop_t0)
 
         (f0x, f0y), (f1x, f1y) = np.asarray(feet.centers_xy, float).tolist()
         b0, gam = beta_gamma_xy(x, y, f0x, f0y, f1x, f1y, sp if double else None)
@@ -410,6 +416,17 @@ class BalanceLayer:
         if p.mode == "open_loop" and p.step_cop_margin > 0.0:
             sole = _shrunk(sole, p.step_cop_margin)
         return sole.project(xi)
+
+    def _support_sole(self, sole: ConvexPolygon) -> ConvexPolygon:
+        """The support's inner sole, shrunk by ``step_cop_margin`` if that is set (kept while
+        the sole is)."""
+        if self.params.step_cop_margin <= 0.0:
+            return sole
+        cache = self._support_sole_cache
+        if cache is None or cache[0] is not sole:
+            cache = (sole, _shrunk(sole, self.params.step_cop_margin))
+            self._support_sole_cache = cache
+        return cache[1]
 
     def _step_sole(self, sole: ConvexPolygon) -> ConvexPolygon:
         """The support sole shrunk by ``step_cop_margin`` (kept while the sole and plan are)."""

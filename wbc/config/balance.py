@@ -140,6 +140,14 @@ class BalanceParams(Record):
             (:func:`wbc.balance.lip.icp_with_angular_momentum`): a push above the COM leaves
             the body spinning, and stopping the spin moves the COM on by L/(m z). See the
             README for the measured comparison.
+        step_cop: the COP of a step with ``mode: open_loop``, from its plan to touchdown.
+            ``hold`` (the paper's open loop): :math:`X_{COP,0}`, fixed at :math:`t_0`, where
+            eq. (7) extrapolated from. ``follow``: the support sole's point nearest the ICP
+            measured now (in the sole shrunk by ``step_cop_margin``), so that the ICP moves
+            straight away from the sole, the least it can, when the push goes on after
+            :math:`t_0` or the body's spin moves it sideways. With ``adaptation: icp`` the step
+            is re-aimed from that COP. Measured on exo12's ``wbc_qp`` preset (README):
+            157.5° 30.0 → 50.5 N s; it lost 0° for the other two strategies.
     """
 
     k_icp: PositiveFloat = 100.0
@@ -170,3 +178,4 @@ class BalanceParams(Record):
     disturbance: Literal["none", "observed"] = "none"
     disturbance_time_constant: PositiveFloat = 0.01
     momentum: Literal["linear", "centroidal"] = "linear"
+    step_cop: Literal["hold", "follow"] = "hold"

@@ -28,6 +28,14 @@ class SteppingParams(Record):
         touchdown_fraction: load (fraction of the weight) that counts as touchdown (0 < f < 1).
         touchdown_height: ... and only with the sole origin this close to the ground [m].
         landing_time: longest landing phase [s].
+        touchdown: what ends a step. ``load`` (the controller before): a measured load above
+            ``touchdown_fraction`` with the sole within ``touchdown_height`` of the ground
+            (after ``early_touchdown`` of the swing, or in the landing phase), or
+            ``landing_time`` spent landing. ``height``: also, once the swing's time is up, the
+            sole within ``touchdown_height`` of the ground, loaded or not: the foot is where the
+            swing put it. Measured on exo12's ``wbc_qp`` (README): with ``load`` the sole of a
+            long step hovered 1–2 mm above the ground, unloaded, for 50–80 ms after its swing,
+            while the ICP ran on (its COM task outweighs the swing foot's).
         landing_speed: downward sole speed while landing [m/s].
         adaptation: ``none`` (the paper's plan: the step fixed at t0 until touchdown) or
             ``icp``: every tick of the weight shift and the swing, the step's location and
@@ -63,6 +71,7 @@ class SteppingParams(Record):
     touchdown_height: PositiveFloat = 0.01
     landing_time: PositiveFloat = 0.3
     landing_speed: PositiveFloat = 0.2
+    touchdown: Literal["load", "height"] = "load"
     adaptation: Literal["none", "icp"] = "none"
     placement: Literal["clip", "capture"] = "clip"
     adaptation_min_swing: PositiveFloat = 0.25

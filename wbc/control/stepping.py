@@ -10,7 +10,9 @@ until the swing foot's *measured* load falls under ``unload_fraction`` of the we
 ``adaptation: icp`` re-aimed each tick from the measured ICP, :meth:`SteppingLogic.adapt`); once
 past ``early_touchdown`` of the swing, a measured load above ``touchdown_force`` lands it →
 ``landing`` — the sole is pressed down slowly until that load is measured (or ``landing_time``
-passes) → ``double_support`` on the new feet, and the layer releases its plan.
+passes; with ``touchdown: height`` a sole within ``touchdown_height`` of the ground at the
+swing's end lands without the load) → ``double_support`` on the new feet, and the layer
+releases its plan.
 """
 
 from __future__ import annotations
@@ -209,10 +211,12 @@ class SteppingLogic:
             raise WbcError("stepping: swing phase without a trajectory")
         low = sole_positions[swing][2] < p.touchdown_height
         loaded = low and normal_force[swing] > p.touchdown_fraction * self.weight
+        # touchdown: height — once the swing's time is up, a low sole has landed, loaded or not
+        placed = low and p.touchdown == "height"
         if self.phase is Phase.SWING:
             s = traj.phase(t)
             if (s >= p.early_touchdown and loaded) or s >= 1.0:
-                if loaded:
+                if loaded or placed:
                     return self._touchdown(t, plan.swing, sole_positions)
                 self._enter(Phase.LANDING, t)
                 self._landing_start = traj.end.copy()
@@ -221,8 +225,9 @@ class SteppingLogic:
                 target = SwingTarget(swing, pos, vel, acc, self._swing_yaw)
                 return self._contacts(Phase.SWING, stance_single, 1.0, support, target)
 
-        # LANDING: press the sole down slowly until the ground carries it.
-        if loaded or t - self._t_phase >= p.landing_time:
+        # LANDING: press the sole down slowly until the ground carries it (or, with
+        # touchdown: height, until it is low).
+        if loaded or placed or t - self._t_phase >= p.landing_time:
             return self._touchdown(t, plan.swing, sole_positions)
         if self._landing_start is None:
             raise WbcError("stepping: landing phase without a landing point")

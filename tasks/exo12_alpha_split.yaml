@@ -32,6 +32,7 @@ controller:
     step_cop_margin: 0.02     # [m] the COP held through a step 2 cm further inside the support
                               # sole: alpha_split has no contact constraint to keep the foot from
                               # tipping (the QP presets keep 0; README, issue 13)
+    swing_reach: true         # the COM is lowered for the swing leg to reach its step (README)
   stepping:
     swing_duration: 0.3       # [s]
 pushes:

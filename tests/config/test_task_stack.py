@@ -302,7 +302,7 @@ def adapted_robot(robot: str, strategy: str) -> bool:
 
 # the stepping keys the presets choose per strategy
 PER_STRATEGY = {"adaptation", "placement", "shift_time", "touchdown"}
-PER_STRATEGY_ICP = {"step_cop_margin", "momentum", "step_cop"}  # ... and the three layer keys
+PER_STRATEGY_ICP = {"step_cop_margin", "momentum", "step_cop", "swing_reach"}  # ... layer keys
 
 
 def test_presets_share_the_scenario_but_the_controller() -> None:
@@ -329,6 +329,10 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
             # (README: measured, it lost 0° for the other two strategies)
             step_cop = "follow" if adapted_robot(robot, controller.strategy) else "hold"
             assert controller.icp.step_cop == step_cop, (robot, controller.strategy)
+            # exo12's alpha_split lowers the COM for its swing leg's reach (README: its exact
+            # map commanded up to 265,700 N m to a swing leg sent past its reach)
+            reach = (robot, controller.strategy) == ("exo12", "alpha_split")
+            assert controller.icp.swing_reach == reach, (robot, controller.strategy)
             # exo12's wbc_qp steps with the ICP adaptation and the capture placement (README),
             # the others with the paper's open-loop step; everything else is shared
             stepping = controller.stepping

@@ -47,6 +47,7 @@ from wbc.balance.cases import BalanceCase, classify_xy
 from wbc.balance.disturbance import IcpDisturbanceObserver
 from wbc.balance.geometry import GeometryCache, RealisableCop, SupportGeometry, alpha_interval_xy
 from wbc.balance.lip import (
+    com_extrapolate_xy,
     cop_for_icp_rate_xy,
     correction_force_xy,
     icp_with_angular_momentum,
@@ -358,6 +359,10 @@ class BalanceLayer:
                 feet.leg_length,
                 p.leg_extension,
             )
+            if p.swing_reach and plan is not None:
+                z_reach = min(
+                    z_reach, self._swing_reach(t, feet, plan, cx, cy, cz, vx, vy, cop_d, w0)
+                )
             z_hold = max(min(self.z_ref, z_reach), self.z_ref - p.max_lowering)
         force_xy = correction_force_xy(self.mass, cx, cy, cop_d[0], cop_d[1], cz, p.g)
         w_act = actuator_wrench_values(
@@ -416,6 +421,42 @@ class BalanceLayer:
         if p.mode == "open_loop" and p.step_cop_margin > 0.0:
             sole = _shrunk(sole, p.step_cop_margin)
         return sole.project(xi)
+
+    def _swing_reach(
+        self,
+        t: float,
+        feet: FeetState,
+        plan: StepPlan,
+        cx: float,
+        cy: float,
+        cz: float,
+        vx: float,
+        vy: float,
+        cop: tuple[float, float],
+        w0: float,
+    ) -> float:
+        """``swing_reach``: the highest COM height [m] at which the swing leg reaches its
+        landing point: :func:`~wbc.balance.reach.reachable_com_height` for the swing leg alone,
+        its ankle at the step location (its offset from the sole centre kept, at the support
+        ankle's height) and the COM where the LIP puts it at touchdown with ``cop`` held."""
+        assert feet.hips_world is not None and feet.ankles_world is not None
+        swing, support = plan.swing, plan.support
+        ankles = np.array(feet.ankles_world, float)
+        offset = ankles[swing, :2] - np.asarray(feet.centers_xy[swing], float)
+        ankles[swing, :2] = np.asarray(plan.step_location, float) + offset
+        ankles[swing, 2] = ankles[support, 2]
+        target = com_extrapolate_xy(
+            cx, cy, vx, vy, cop[0], cop[1], w0, max(plan.t_touchdown - t, 0.0)
+        )
+        return reachable_com_height(
+            (cx, cy, cz),
+            target,
+            feet.hips_world,
+            ankles,
+            (swing == 0, swing == 1),
+            feet.leg_length,
+            self.params.leg_extension,
+        )
 
     def _support_sole(self, sole: ConvexPolygon) -> ConvexPolygon:
         """The support's inner sole, shrunk by ``step_cop_margin`` if that is set (kept while

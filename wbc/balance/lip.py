@@ -21,6 +21,7 @@ import numpy as np
 __all__ = [
     "GRAVITY",
     "com_acceleration",
+    "com_extrapolate_xy",
     "cop_for_icp_rate",
     "cop_for_icp_rate_xy",
     "correction_force",
@@ -94,6 +95,22 @@ def icp_extrapolate(icp_t0: np.ndarray, cop: np.ndarray, w0: float, t: float) ->
     """
     cop = np.asarray(cop)
     return (np.asarray(icp_t0) - cop) * math.exp(w0 * t) + cop
+
+
+def com_extrapolate_xy(
+    x: float, y: float, vx: float, vy: float, cop_x: float, cop_y: float, w0: float, t: float
+) -> tuple[float, float]:
+    """Horizontal COM (x, y) [m] after time t [s] of the LIP, eq. (3), with the COP held at
+    (cop_x, cop_y) [m], from the COM (x, y) [m] and its velocity (vx, vy) [m/s]:
+
+    .. math:: c(t) = p + (c_0 - p)\\cosh(\\omega_0 t) + \\frac{\\dot c_0}{\\omega_0}
+        \\sinh(\\omega_0 t)
+    """
+    ch, sh = math.cosh(w0 * t), math.sinh(w0 * t)
+    return (
+        cop_x + (x - cop_x) * ch + vx / w0 * sh,
+        cop_y + (y - cop_y) * ch + vy / w0 * sh,
+    )
 
 
 def cop_for_icp_rate(

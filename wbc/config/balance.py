@@ -148,6 +148,13 @@ class BalanceParams(Record):
             :math:`t_0` or the body's spin moves it sideways. With ``adaptation: icp`` the step
             is re-aimed from that COP. Measured on exo12's ``wbc_qp`` preset (README):
             157.5° 30.0 → 50.5 N s; it lost 0° for the other two strategies.
+        swing_reach: during a step, also lower the held COM height so that the swing leg
+            reaches its landing point (:mod:`wbc.balance.reach` with the swing ankle at the
+            step location and the COM where the LIP puts it at touchdown,
+            :func:`wbc.balance.lip.com_extrapolate_xy`, with the tick's COP held). Without it
+            only the stance legs bound the height, and a long step can ask for a swing leg
+            longer than the leg: exo12's ``alpha_split`` then commanded up to 265,700 N m
+            (hip, 180 N m motors) in a run that stood. Measured in the README.
     """
 
     k_icp: PositiveFloat = 100.0
@@ -179,3 +186,4 @@ class BalanceParams(Record):
     disturbance_time_constant: PositiveFloat = 0.01
     momentum: Literal["linear", "centroidal"] = "linear"
     step_cop: Literal["hold", "follow"] = "hold"
+    swing_reach: Bool = False

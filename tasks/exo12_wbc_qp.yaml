@@ -15,7 +15,9 @@
 #   paper [0, 350, 0] N -> world [350, 0, 0]   (durations 0.15 s, 0.15 s, 0.075 s).
 # SCALED by 0.8, as in tasks/paper_scenarios.yaml (see its header for why: at 1.0 push 2 already
 # leaves the support polygon on this model; 0.78-0.82 all give the paper's three outcomes: no
-# correction, ICP brought back into the stability zone, a step).
+# correction, ICP brought back into the stability zone, a step). This preset, whose ICP includes
+# the body's angular momentum (icp.momentum: centroidal), stands through push 3 without a step
+# (README: "The ICP with the body's spin").
 name: exo12_wbc_qp
 robot: exo12
 duration: 8.0                 # [s] after settling

@@ -14,8 +14,9 @@ import pytest
 from balance_states import MASS, W0, Z
 from scipy.integrate import solve_ivp
 
-from wbc.balance.layer import BalanceLayer, FeetState
+from wbc.balance.layer import BalanceLayer, BalanceOutput, FeetState
 from wbc.balance.lip import com_extrapolate_xy
+from wbc.balance.step_planner import StepPlan
 from wbc.balance.support import sole_corners
 from wbc.config.balance import BalanceParams
 
@@ -47,11 +48,15 @@ def feet(stance: tuple[bool, bool], com: np.ndarray) -> FeetState:
     return FeetState(centers, corners, np.zeros(2), stance, hips, ankles, L)
 
 
-def update(layer: BalanceLayer, t: float, com: np.ndarray, comd: np.ndarray, stance):  # type: ignore[no-untyped-def]
+def update(
+    layer: BalanceLayer, t: float, com: np.ndarray, comd: np.ndarray, stance: tuple[bool, bool]
+) -> BalanceOutput:
     return layer.update(t, com, comd, feet(stance, com), np.eye(3), np.zeros(3))
 
 
-def held_height(swing_reach: bool):  # type: ignore[no-untyped-def]
+def held_height(
+    swing_reach: bool,
+) -> tuple[BalanceParams, StepPlan, BalanceOutput, np.ndarray, np.ndarray, float]:
     """The layer's plan and output at a tick of single support, and its held COM height."""
     params = BalanceParams(t_s=0.35, swing_reach=swing_reach)
     layer = BalanceLayer(MASS, params)

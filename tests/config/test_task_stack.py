@@ -294,7 +294,7 @@ def test_qp_presets_spell_out_every_knob_at_its_default(robot: str) -> None:
     assert data["controller"]["constraints"] == {"contact_wrench_cone": CONE}
 
 
-def adapted_robot(robot: str, strategy: str) -> bool:
+def steps_with_the_icp(robot: str, strategy: str) -> bool:
     """The one preset that steps with the ICP adaptation, the capture placement and the
     following step COP: exo12's wbc_qp."""
     return robot == "exo12" and strategy == "wbc_qp"
@@ -327,7 +327,7 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
             assert controller.icp.momentum == momentum, (robot, controller.strategy)
             # exo12's wbc_qp keeps a step's COP at the support sole's point nearest the ICP
             # (README: measured, it lost 0° for the other two strategies)
-            step_cop = "follow" if adapted_robot(robot, controller.strategy) else "hold"
+            step_cop = "follow" if steps_with_the_icp(robot, controller.strategy) else "hold"
             assert controller.icp.step_cop == step_cop, (robot, controller.strategy)
             # exo12's alpha_split lowers the COM for its swing leg's reach (README: its exact
             # map commanded up to 265,700 N m to a swing leg sent past its reach)
@@ -341,12 +341,13 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
             ) == first.controller.stepping.model_dump(  # type: ignore[union-attr]
                 exclude=PER_STRATEGY
             )
-            adapted = adapted_robot(robot, controller.strategy)
+            adapted = steps_with_the_icp(robot, controller.strategy)
             expected = ("icp", "capture") if adapted else ("none", "clip")
             assert (stepping.adaptation, stepping.placement) == expected, (robot, stepping)
             # ... with a shorter weight shift and a touchdown on the sole's height (README);
-            # talos_legs's shift time is its own geometry's (0.103 s)
-            shift = 0.06 if adapted else (0.103 if robot == "talos_legs" else 0.12)
+            # the other presets keep the robot's own shift time (talos_legs's: exo12's carried
+            # by similarity, tests/test_leg_geometry.py)
+            shift = 0.06 if adapted else first.controller.stepping.shift_time  # type: ignore[union-attr]
             assert stepping.shift_time == shift, (robot, controller.strategy)
             assert stepping.touchdown == ("height" if adapted else "load"), (robot, stepping)
 

@@ -188,7 +188,6 @@ class BalanceLayer:
         self._alpha_last: float | None = None  # α₀
         self._cop_last: np.ndarray | None = None
         self._t_last: float | None = None
-        self._step_sole_cache: tuple[ConvexPolygon, StepPlan | None, ConvexPolygon] | None = None
         self._support_sole_cache: tuple[ConvexPolygon, ConvexPolygon] | None = None
         #: steps planned whose eq. (7) prediction the reachable step cannot capture
         #: (:attr:`StepPlan.within_reach` False), since construction or the last :meth:`reset`
@@ -346,7 +345,7 @@ class BalanceLayer:
             alpha = np.array(alpha_values)
             realisable = RealisableCop(soles_inner, alpha_values, facets)
             if not double and plan is not None and p.step_cop_margin > 0.0:
-                realisable = self._step_sole(sp_inner)
+                realisable = self._support_sole(sp_inner)
             cop_d = realisable.project_xy(*cop_raw)
         z_hold = self.z_ref
         if feet.hips_world is not None and feet.ankles_world is not None:
@@ -418,8 +417,8 @@ class BalanceLayer:
         p = self.params
         if p.plan_cop == "t0" and self._cop_last is not None:
             return self._cop_last
-        if p.mode == "open_loop" and p.step_cop_margin > 0.0:
-            sole = _shrunk(sole, p.step_cop_margin)
+        if p.mode == "open_loop":
+            sole = self._support_sole(sole)
         return sole.project(xi)
 
     def _swing_reach(
@@ -459,8 +458,9 @@ class BalanceLayer:
         )
 
     def _support_sole(self, sole: ConvexPolygon) -> ConvexPolygon:
-        """The support's inner sole, shrunk by ``step_cop_margin`` if that is set (kept while
-        the sole is)."""
+        """A support's inner sole shrunk by ``step_cop_margin`` (``sole`` itself with no
+        margin), kept while the sole is: X_COP,0 of the plan, the ``follow`` COP and, in
+        single support, the closed loop's realisable COP all use it."""
         if self.params.step_cop_margin <= 0.0:
             return sole
         cache = self._support_sole_cache
@@ -468,14 +468,6 @@ class BalanceLayer:
             cache = (sole, _shrunk(sole, self.params.step_cop_margin))
             self._support_sole_cache = cache
         return cache[1]
-
-    def _step_sole(self, sole: ConvexPolygon) -> ConvexPolygon:
-        """The support sole shrunk by ``step_cop_margin`` (kept while the sole and plan are)."""
-        cache = self._step_sole_cache
-        if cache is None or cache[0] is not sole or cache[1] is not self.plan:
-            cache = (sole, self.plan, _shrunk(sole, self.params.step_cop_margin))
-            self._step_sole_cache = cache
-        return cache[2]
 
     def _applied_alpha(
         self,

@@ -27,7 +27,9 @@ controller:
   strategy: wrench_qp
   solver: daqp                # any installed qpsolvers name (proxsuite = proxqp)
   tasks:                      # weights of the QP's cost terms [-]
-    wrench: {weight: 1.0, moment_weight: 0.01}  # total foot wrench about the COM tracks W_act
+    # total foot wrench about the COM tracks W_act; the yaw row heavier than roll and pitch
+    # (README: at 180°, 42 N s, the base yawed 28° in the swing as the Caron yaw rows bound)
+    wrench: {weight: 1.0, moment_weight: 0.01, yaw_weight: 0.3}
     alpha: {weight: 1.0e-5}                  # vertical-force share of each foot -> the paper's α
     wrench_regularization: {weight: 1.0e-6}  # wrenches near the α-split of eq. 19
   constraints:
@@ -47,6 +49,8 @@ controller:
     disturbance: observed     # the COP answers a push at once (README: the disturbance observer)
   stepping:
     swing_duration: 0.3       # [s]
+    placement: capture        # the support whose step captures eq. (7)'s ICP deeper (README:
+                              # at 337.5° the nearest foot is a tie that sent the ICP sideways)
 pushes:
   - body: phantom
     force: [80.0, 0.0, 0.0]      # paper 100 N forward x 0.8 [N]

@@ -37,7 +37,7 @@ controller:
   strategy: wrench_qp
   solver: daqp                # any installed qpsolvers name (proxsuite = proxqp)
   tasks:                      # weights of the QP's cost terms [-]
-    wrench: {weight: 1.0, moment_weight: 0.01}  # total foot wrench about the COM tracks W_act
+    wrench: {weight: 1.0, moment_weight: 0.01, yaw_weight: 0.01}  # feet's wrench about the COM tracks W_act
     alpha: {weight: 1.0e-5}                  # vertical-force share of each foot -> the paper's α
     wrench_regularization: {weight: 1.0e-6}  # wrenches near the α-split of eq. 19
   constraints:

@@ -72,7 +72,7 @@ WBC_QP_CONSTRAINTS = {
     "joint_acceleration_limits": {"enabled": False, "max": 500.0},
 }
 WRENCH_QP_TASKS = {
-    "wrench": {"weight": 1.0, "moment_weight": 0.01},
+    "wrench": {"weight": 1.0, "moment_weight": 0.01, "yaw_weight": 0.01},
     "alpha": {"weight": 1.0e-5},
     "wrench_regularization": {"weight": 1.0e-6},
 }
@@ -288,7 +288,12 @@ def test_qp_presets_spell_out_every_knob_at_its_default(robot: str) -> None:
     assert controller["constraints"] == WBC_QP_CONSTRAINTS
     assert (controller["solver"], controller["priority"]) == ("daqp", "weighted")
     data, _ = load_yaml(ROOT / "tasks" / f"{robot}_wrench_qp.yaml")
-    assert data["controller"]["tasks"] == WRENCH_QP_TASKS
+    # every task at its default but exo12's yaw row (README: at 180°, 42 N s, the base yawed
+    # 28° in the swing with the Caron yaw rows binding)
+    tasks = WRENCH_QP_TASKS
+    if robot == "exo12":
+        tasks = {**tasks, "wrench": {**tasks["wrench"], "yaw_weight": 0.3}}
+    assert data["controller"]["tasks"] == tasks
     # every knob at its default, the weight shift's cap too (README: its α row alone left the
     # lifting foot loaded past the time-out)
     assert data["controller"]["constraints"] == {"contact_wrench_cone": CONE}
@@ -342,7 +347,10 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
                 exclude=PER_STRATEGY
             )
             adapted = steps_with_the_icp(robot, controller.strategy)
-            expected = ("icp", "capture") if adapted else ("none", "clip")
+            # exo12's wrench_qp picks its support by the capture placement too (README: at
+            # 337.5° the nearest foot is a tie, and its side step sent the ICP sideways)
+            capture = adapted or (robot, controller.strategy) == ("exo12", "wrench_qp")
+            expected = ("icp" if adapted else "none", "capture" if capture else "clip")
             assert (stepping.adaptation, stepping.placement) == expected, (robot, stepping)
             # ... with a shorter weight shift and a touchdown on the sole's height (README);
             # the other presets keep the robot's own shift time (talos_legs's: exo12's carried

@@ -255,6 +255,7 @@ def test_wrench_qp_fields_reach_the_strategy(tmp_path: Path) -> None:
     text = (TASKS / "exo12_wrench_qp.yaml").read_text()
     for old, new in {
         "moment_weight: 0.01": "moment_weight: 0.2",
+        "yaw_weight: 0.3": "yaw_weight: 0.5",
         "alpha: {weight: 1.0e-5}": "alpha: {weight: 3.0e-4}",
         "      min_share: 0.05 ": "      min_share: 0.07 ",
     }.items():
@@ -267,7 +268,8 @@ def test_wrench_qp_fields_reach_the_strategy(tmp_path: Path) -> None:
     strategy = make_strategy(config, model, np.zeros(len(model.actuated_v)))  # type: ignore[arg-type]
     assert isinstance(strategy, WrenchQp)
     assert strategy.tasks.wrench.moment_weight == 0.2 and strategy.tasks.alpha.weight == 3.0e-4
-    assert np.allclose(strategy.wrench.weight[3:], 0.2) and strategy.cone.min_share == 0.07
+    assert np.allclose(strategy.wrench.weight[3:5], 0.2) and strategy.cone.min_share == 0.07
+    assert strategy.tasks.wrench.yaw_weight == 0.5 and strategy.wrench.weight[5] == 0.5
     assert np.allclose(strategy.alpha.weight, 3.0e-4)
 
 

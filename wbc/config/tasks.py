@@ -156,12 +156,19 @@ class WrenchTaskParams(Record):
 
     Attributes:
         weight: weight of the force rows [-].
-        moment_weight: weight of the moment rows relative to the force rows [1/m²]: the force
-            moves the ICP, the moment only turns the trunk.
+        moment_weight: weight of the roll and pitch moment rows relative to the force rows
+            [1/m²]: the force moves the ICP, the moment only turns the trunk.
+        yaw_weight: weight of the yaw moment row relative to the force rows [1/m²]. The
+            Caron yaw rows of a sole shrink as its COP nears an edge,
+            :math:`\\tau_{max} = \\mu_c (X + Y) f_z - |Y f_x + \\mu_c m_x|
+            - |X f_y + \\mu_c m_y|`, so in single support the QP trades yaw moment against
+            COP; above ``moment_weight`` it moves the COP inward rather than let the base yaw
+            (``tests/distribution/test_wrench_qp_yaw.py``).
     """
 
     weight: NonNegativeFloat = 1.0
     moment_weight: NonNegativeFloat = 0.01
+    yaw_weight: NonNegativeFloat = 0.01
 
 
 class AlphaTaskParams(Record):

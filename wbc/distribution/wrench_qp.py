@@ -133,7 +133,8 @@ class WrenchQp:
         n = self.layout.size
         tasks = self.tasks
         self.wrench = Objective.zeros("wrench", 6, n, tasks.wrench.weight)
-        self.wrench.weight[3:] = tasks.wrench.weight * tasks.wrench.moment_weight
+        self.wrench.weight[3:5] = tasks.wrench.weight * tasks.wrench.moment_weight
+        self.wrench.weight[5] = tasks.wrench.weight * tasks.wrench.yaw_weight
         self.alpha = Objective.zeros("alpha", 1, n, tasks.alpha.weight)
         weights = np.full(n, tasks.wrench_regularization.weight)
         self.reg = Objective("wrench_regularization", np.eye(n), np.zeros(n), weights)

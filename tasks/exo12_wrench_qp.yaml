@@ -47,10 +47,12 @@ controller:
     sz_ratio: 0.7             # paper: stability zone = 70 % of the support polygon
     t_s: 0.35                 # machine step time [s] (paper: 1 s, its operator's)
     disturbance: observed     # the COP answers a push at once (README: the disturbance observer)
+    step_cop: follow          # a step's COP: the support sole's point nearest the ICP now (README)
   stepping:
     swing_duration: 0.3       # [s]
     placement: capture        # the support whose step captures eq. (7)'s ICP deeper (README:
                               # at 337.5° the nearest foot is a tie that sent the ICP sideways)
+    touchdown: height         # landed at the swing's end once the sole is down, loaded or not
 pushes:
   - body: phantom
     force: [80.0, 0.0, 0.0]      # paper 100 N forward x 0.8 [N]

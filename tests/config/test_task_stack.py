@@ -300,8 +300,8 @@ def test_qp_presets_spell_out_every_knob_at_its_default(robot: str) -> None:
 
 
 def steps_with_the_icp(robot: str, strategy: str) -> bool:
-    """The one preset that steps with the ICP adaptation, the capture placement and the
-    following step COP: exo12's wbc_qp."""
+    """The one preset that steps with the ICP adaptation and the short weight shift: exo12's
+    wbc_qp."""
     return robot == "exo12" and strategy == "wbc_qp"
 
 
@@ -330,9 +330,11 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
             # lowered wrench_qp's region and was mixed for alpha_split)
             momentum = "centroidal" if controller.strategy == "wbc_qp" else "linear"
             assert controller.icp.momentum == momentum, (robot, controller.strategy)
-            # exo12's wbc_qp keeps a step's COP at the support sole's point nearest the ICP
-            # (README: measured, it lost 0° for the other two strategies)
-            step_cop = "follow" if steps_with_the_icp(robot, controller.strategy) else "hold"
+            # exo12's QP strategies keep a step's COP at the support sole's point nearest the ICP
+            # (README: measured, it lost 0° for alpha_split; wrench_qp with its yaw weight
+            # gained 135°)
+            exo_qp = robot == "exo12" and controller.strategy in ("wbc_qp", "wrench_qp")
+            step_cop = "follow" if exo_qp else "hold"
             assert controller.icp.step_cop == step_cop, (robot, controller.strategy)
             # exo12's alpha_split lowers the COM for its swing leg's reach (README: its exact
             # map commanded up to 265,700 N m to a swing leg sent past its reach)
@@ -352,12 +354,12 @@ def test_presets_share_the_scenario_but_the_controller() -> None:
             capture = adapted or (robot, controller.strategy) == ("exo12", "wrench_qp")
             expected = ("icp" if adapted else "none", "capture" if capture else "clip")
             assert (stepping.adaptation, stepping.placement) == expected, (robot, stepping)
-            # ... with a shorter weight shift and a touchdown on the sole's height (README);
-            # the other presets keep the robot's own shift time (talos_legs's: exo12's carried
-            # by similarity, tests/test_leg_geometry.py)
+            # ... with a shorter weight shift; the other presets keep the robot's own shift time
+            # (talos_legs's: exo12's carried by similarity, tests/test_leg_geometry.py); both
+            # exo12 QP strategies land on the sole's height (README)
             shift = 0.06 if adapted else first.controller.stepping.shift_time  # type: ignore[union-attr]
             assert stepping.shift_time == shift, (robot, controller.strategy)
-            assert stepping.touchdown == ("height" if adapted else "load"), (robot, stepping)
+            assert stepping.touchdown == ("height" if exo_qp else "load"), (robot, stepping)
 
 
 def test_talos_presets_push_at_exo12s_pushes_times_the_mass_ratio() -> None:

@@ -37,7 +37,9 @@ controller:
   strategy: wrench_qp
   solver: daqp                # any installed qpsolvers name (proxsuite = proxqp)
   tasks:                      # weights of the QP's cost terms [-]
-    wrench: {weight: 1.0, moment_weight: 0.01, yaw_weight: 0.01}  # feet's wrench about the COM tracks W_act
+    # the feet's wrench about the COM tracks W_act; its moment rows 3 x exo12's roll and pitch
+    # (README: at 135°, 17.8 N s, the ICP crept out of the SP, the desired COP on its edge)
+    wrench: {weight: 1.0, moment_weight: 0.03, yaw_weight: 0.03}
     alpha: {weight: 1.0e-5}                  # vertical-force share of each foot -> the paper's α
     wrench_regularization: {weight: 1.0e-6}  # wrenches near the α-split of eq. 19
   constraints:

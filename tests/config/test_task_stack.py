@@ -288,11 +288,12 @@ def test_qp_presets_spell_out_every_knob_at_its_default(robot: str) -> None:
     assert controller["constraints"] == WBC_QP_CONSTRAINTS
     assert (controller["solver"], controller["priority"]) == ("daqp", "weighted")
     data, _ = load_yaml(ROOT / "tasks" / f"{robot}_wrench_qp.yaml")
-    # every task at its default but exo12's yaw row (README: at 180°, 42 N s, the base yawed
-    # 28° in the swing with the Caron yaw rows binding)
-    tasks = WRENCH_QP_TASKS
-    if robot == "exo12":
-        tasks = {**tasks, "wrench": {**tasks["wrench"], "yaw_weight": 0.3}}
+    # every task at its default but the moment rows (README): exo12's yaw row (at 180°, 42 N s,
+    # the base yawed 28° in the swing with the Caron yaw rows binding), talos_legs's moment rows
+    # (at 135°, 17.8 N s, the ICP crept out of the SP, the desired COP on its edge)
+    moments = {"exo12": (0.01, 0.3), "talos_legs": (0.03, 0.03)}[robot]
+    wrench = {**WRENCH_QP_TASKS["wrench"], "moment_weight": moments[0], "yaw_weight": moments[1]}
+    tasks = {**WRENCH_QP_TASKS, "wrench": wrench}
     assert data["controller"]["tasks"] == tasks
     # every knob at its default, the weight shift's cap too (README: its α row alone left the
     # lifting foot loaded past the time-out)

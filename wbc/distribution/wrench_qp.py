@@ -103,11 +103,12 @@ class WrenchQp:
         model: the controller's robot model (sizes the QP once).
         solver: QP solver name (any that qpsolvers has installed; ``proxsuite`` = ``proxqp``).
         cone: contact wrench cone parameters.
-        tasks: weights of the W_act tracking (force rows; moment rows relative to them
-            [1/m²]: the force moves the ICP, the moment only turns the trunk — with equal
-            weights the QP bent the force by 68 N to win moment in single support and the ICP
-            ran 5 cm past the step plan), of the α target and of the regularisation
-            :math:`\\lVert x - x_\\alpha \\rVert^2`.
+        tasks: weights of the W_act tracking (force rows; roll/pitch and yaw moment rows
+            relative to them [1/m²]: the force moves the ICP, the moment only turns the trunk —
+            with equal weights the QP bent the force by 68 N to win moment in single support
+            and the ICP ran 5 cm past the step plan; a heavier yaw row makes the QP move the
+            COP off a sole edge rather than give up the heading), of the α target and of the
+            regularisation :math:`\\lVert x - x_\\alpha \\rVert^2`.
         torque_scale: fraction of the model's torque limits the output is clipped to.
         swing_gains, hold_gains: sole acceleration gains (as ``alpha_split``).
         max_iter: iteration limit of each solver call (None: the solver's own).

@@ -17,9 +17,11 @@ import qpsolvers
 from pydantic import ValidationError
 
 from wbc.cli import main
+from wbc.config.balance import BalanceParams
 from wbc.config.cone import ConeParams
 from wbc.config.constraints import WbcQpConstraints, WrenchQpConstraints
 from wbc.config.scenario import Scenario, check_frames, load_scenario
+from wbc.config.stepping import SteppingParams
 from wbc.config.strategies import (
     STRATEGIES,
     AlphaSplitConfig,
@@ -300,67 +302,65 @@ def test_qp_presets_spell_out_every_knob_at_its_default(robot: str) -> None:
     assert data["controller"]["constraints"] == {"contact_wrench_cone": CONE}
 
 
-def steps_with_the_icp(robot: str, strategy: str) -> bool:
-    """The one preset that steps with the ICP adaptation and the short weight shift: exo12's
-    wbc_qp."""
-    return robot == "exo12" and strategy == "wbc_qp"
-
-
-# the stepping keys the presets choose per strategy
-PER_STRATEGY = {"adaptation", "placement", "shift_time", "touchdown"}
-PER_STRATEGY_ICP = {"step_cop_margin", "momentum", "step_cop", "swing_reach"}  # ... layer keys
+# The layer (icp) and stepping keys each preset sets apart from the robot's shared ones, each
+# measured in the README; every other key of the two sections is shared by a robot's presets.
+PRESET_KEYS: dict[tuple[str, str], dict[str, dict[str, object]]] = {
+    # alpha_split has no contact constraint to keep the support foot from tipping (2 cm), and
+    # its exact map commanded up to 265,700 N m to a swing leg sent past its reach
+    ("exo12", "alpha_split"): {"icp": {"step_cop_margin": 0.02, "swing_reach": True}},
+    # wbc_qp's step re-planned from the measured ICP, its COP following the ICP, a shorter
+    # weight shift, a touchdown on the sole's height; its ICP with the body's spin
+    ("exo12", "wbc_qp"): {
+        "icp": {"momentum": "centroidal", "step_cop": "follow"},
+        "stepping": {
+            "adaptation": "icp",
+            "placement": "capture",
+            "shift_time": 0.06,
+            "touchdown": "height",
+        },
+    },
+    # wrench_qp with wbc_qp's step but its adaptation (with its yaw weight: at 337.5° the
+    # nearest foot is a tie, at 135° the held COP let the ICP run past the second step)
+    ("exo12", "wrench_qp"): {
+        "icp": {"step_cop": "follow"},
+        "stepping": {"placement": "capture", "touchdown": "height"},
+    },
+    # measured on both robots: the spin lowered wrench_qp's region, mixed for alpha_split
+    ("talos_legs", "wbc_qp"): {"icp": {"momentum": "centroidal"}},
+}
+# the keys that PRESET_KEYS may set: a preset that does not set one has the record's default
+PER_PRESET = {
+    "icp": {
+        k: BalanceParams().model_dump()[k]
+        for k in ("step_cop_margin", "swing_reach", "momentum", "step_cop")
+    },
+    "stepping": {
+        k: SteppingParams().model_dump()[k] for k in ("adaptation", "placement", "touchdown")
+    },
+}
 
 
 def test_presets_share_the_scenario_but_the_controller() -> None:
     for robot in ("exo12", "talos_legs"):
         loaded = [load_scenario(ROOT / "tasks" / f"{robot}_{s}.yaml") for s in STRATEGIES]
         first = loaded[0]
+        # the robot's own shift time (talos_legs's: exo12's carried by similarity,
+        # tests/test_leg_geometry.py), where a preset does not set its own
+        shared_shift = {"shift_time": first.controller.stepping.shift_time}  # type: ignore[union-attr]
         for scenario in loaded:
             for key in ("robot", "duration", "control", "stance", "pushes", "fall"):
                 assert getattr(scenario, key) == getattr(first, key), (robot, key)
             controller = scenario.controller
             assert isinstance(controller, (WbcQpConfig, WrenchQpConfig, AlphaSplitConfig))
-            # the layer is shared but for the step COP margin (alpha_split has no contact
-            # constraint to keep the support foot from tipping; exo12: 2 cm, README) and the ICP's
-            # momentum
-            icp = controller.icp.model_dump(exclude=PER_STRATEGY_ICP)
-            assert icp == first.controller.icp.model_dump(exclude=PER_STRATEGY_ICP)  # type: ignore[union-attr]
-            margin = 0.02 if (robot, controller.strategy) == ("exo12", "alpha_split") else 0.0
-            assert controller.icp.step_cop_margin == margin, (robot, controller.strategy)
-            # wbc_qp's ICP includes the angular momentum (README: measured on both robots, it
-            # lowered wrench_qp's region and was mixed for alpha_split)
-            momentum = "centroidal" if controller.strategy == "wbc_qp" else "linear"
-            assert controller.icp.momentum == momentum, (robot, controller.strategy)
-            # exo12's QP strategies keep a step's COP at the support sole's point nearest the ICP
-            # (README: measured, it lost 0° for alpha_split; wrench_qp with its yaw weight
-            # gained 135°)
-            exo_qp = robot == "exo12" and controller.strategy in ("wbc_qp", "wrench_qp")
-            step_cop = "follow" if exo_qp else "hold"
-            assert controller.icp.step_cop == step_cop, (robot, controller.strategy)
-            # exo12's alpha_split lowers the COM for its swing leg's reach (README: its exact
-            # map commanded up to 265,700 N m to a swing leg sent past its reach)
-            reach = (robot, controller.strategy) == ("exo12", "alpha_split")
-            assert controller.icp.swing_reach == reach, (robot, controller.strategy)
-            # exo12's wbc_qp steps with the ICP adaptation and the capture placement (README),
-            # the others with the paper's open-loop step; everything else is shared
-            stepping = controller.stepping
-            assert stepping.model_dump(
-                exclude=PER_STRATEGY
-            ) == first.controller.stepping.model_dump(  # type: ignore[union-attr]
-                exclude=PER_STRATEGY
-            )
-            adapted = steps_with_the_icp(robot, controller.strategy)
-            # exo12's wrench_qp picks its support by the capture placement too (README: at
-            # 337.5° the nearest foot is a tie, and its side step sent the ICP sideways)
-            capture = adapted or (robot, controller.strategy) == ("exo12", "wrench_qp")
-            expected = ("icp" if adapted else "none", "capture" if capture else "clip")
-            assert (stepping.adaptation, stepping.placement) == expected, (robot, stepping)
-            # ... with a shorter weight shift; the other presets keep the robot's own shift time
-            # (talos_legs's: exo12's carried by similarity, tests/test_leg_geometry.py); both
-            # exo12 QP strategies land on the sole's height (README)
-            shift = 0.06 if adapted else first.controller.stepping.shift_time  # type: ignore[union-attr]
-            assert stepping.shift_time == shift, (robot, controller.strategy)
-            assert stepping.touchdown == ("height" if exo_qp else "load"), (robot, stepping)
+            keys = PRESET_KEYS.get((robot, controller.strategy), {})
+            for section, defaults in (
+                ("icp", PER_PRESET["icp"]),
+                ("stepping", PER_PRESET["stepping"] | shared_shift),
+            ):
+                got = getattr(controller, section).model_dump()
+                shared = getattr(first.controller, section).model_dump()
+                expected = shared | defaults | keys.get(section, {})
+                assert got == expected, (robot, controller.strategy, section)
 
 
 def test_talos_presets_push_at_exo12s_pushes_times_the_mass_ratio() -> None:

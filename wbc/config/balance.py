@@ -146,8 +146,9 @@ class BalanceParams(Record):
             measured now (in the sole shrunk by ``step_cop_margin``), so that the ICP moves
             straight away from the sole, the least it can, when the push goes on after
             :math:`t_0` or the body's spin moves it sideways. With ``adaptation: icp`` the step
-            is re-aimed from that COP. Measured on exo12's ``wbc_qp`` preset (README):
-            157.5° 30.0 → 50.5 N s; it lost 0° for the other two strategies.
+            is re-aimed from that COP. Measured on exo12 (README): ``wbc_qp`` 157.5° 30.0 →
+            50.5 N s; ``wrench_qp``, with its yaw weight, 135° 39.2 → 42.5; it lost 0° for
+            ``alpha_split``.
         swing_reach: during a step, also lower the held COM height so that the swing leg
             reaches its landing point (:mod:`wbc.balance.reach` with the swing ankle at the
             step location and the COM where the LIP puts it at touchdown,
